@@ -1,0 +1,15 @@
+# One test executable per file: test_<name>.cpp links the library of analysis <name>
+# (target rba_<name with - as _>) when it exists, plus the reader and common libraries.
+file(GLOB TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(SORT TEST_SOURCES)
+foreach(src ${TEST_SOURCES})
+  get_filename_component(stem ${src} NAME_WE)
+  string(REPLACE "test_" "" name ${stem})
+  add_executable(${stem} ${src})
+  target_link_libraries(${stem} PRIVATE rba_reader rba_common GTest::gtest_main)
+  if(TARGET rba_${name})
+    target_link_libraries(${stem} PRIVATE rba_${name})
+  endif()
+  set_target_properties(${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${stem} PROPERTIES LABELS analyses DISCOVERY_TIMEOUT 60)
+endforeach()
