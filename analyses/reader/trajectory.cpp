@@ -132,6 +132,13 @@ const std::string kBeads = "/particles/beads";
 
 } // namespace
 
+std::size_t first_frame_after(const std::vector<double>& times, double transient) {
+  std::size_t frame = 0;
+  while (frame < times.size() && times[frame] < times.front() + transient)
+    ++frame;
+  return frame;
+}
+
 std::vector<Vec3> SpeciesFrame::unwrapped(double box_length) const {
   if (position.size() != image.size())
     throw Error("unwrapped positions need both the position and the image fields");

@@ -52,6 +52,10 @@ struct RodGeometry {
   double length = 0;                         // mm, tail end to head end
 };
 
+// Index of the first of `times` at or after times.front() + transient (times.size() if none):
+// the start of the steady state once a transient of `transient` seconds is discarded.
+std::size_t first_frame_after(const std::vector<double>& times, double transient);
+
 class Trajectory {
 public:
   // Opens read-only; throws Error naming the file if it is not an rodbead H5MD trajectory.

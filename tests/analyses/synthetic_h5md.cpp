@@ -206,7 +206,10 @@ SyntheticWriter::SyntheticWriter(const std::string& path, const SyntheticHeader&
   h5::silence_hdf5_errors();
   Handle fcpl = h5::plist_handle(H5Pcreate(H5P_FILE_CREATE));
   H5Pset_obj_track_times(fcpl.get(), false);
-  file_ = h5::file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT));
+  // Newer-format chunk indices (extensible arrays) keep appending a frame cheap.
+  Handle fapl = h5::plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST);
+  file_ = h5::file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!file_.valid())
     throw std::runtime_error("synthetic writer: cannot create " + path);
   const hid_t file = file_.get();
@@ -301,6 +304,55 @@ void remove_object(const std::string& path, const std::string& object) {
   if (!file.valid())
     throw std::runtime_error("remove_object: cannot open " + path);
   check(H5Ldelete(file.get(), object.c_str(), H5P_DEFAULT), "delete " + object);
+}
+
+void call_command(const std::function<void(int, const char* const*)>& command,
+                  const std::vector<std::string>& args) {
+  std::vector<const char*> argv{"rb-test"};
+  for (const auto& a : args)
+    argv.push_back(a.c_str());
+  command(static_cast<int>(argv.size()), argv.data());
+}
+
+std::vector<double> read_dataset(const std::string& path, const std::string& dataset) {
+  Handle file = h5::file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  Handle data = h5::dataset_handle(H5Dopen2(file.get(), dataset.c_str(), H5P_DEFAULT));
+  if (!data.valid())
+    throw std::runtime_error(path + ": no dataset " + dataset);
+  hsize_t count = 1;
+  for (hsize_t d : h5::dataset_dims(data.get()))
+    count *= d;
+  std::vector<double> out(count);
+  check(H5Dread(data.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()),
+        "read " + dataset);
+  return out;
+}
+
+double read_number_attribute(const std::string& path, const std::string& object,
+                             const std::string& name) {
+  Handle file = h5::file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  Handle attribute = h5::attribute_handle(
+      H5Aopen_by_name(file.get(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT));
+  double value = 0;
+  check(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value), "attribute " + name);
+  return value;
+}
+
+std::string read_text_attribute(const std::string& path, const std::string& object,
+                                const std::string& name) {
+  Handle file = h5::file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  Handle attribute = h5::attribute_handle(
+      H5Aopen_by_name(file.get(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attribute.valid())
+    throw std::runtime_error(path + ": no attribute " + name);
+  return h5::read_string_attribute(attribute.get());
+}
+
+std::vector<reader::Vec3> headings(const std::vector<double>& theta) {
+  std::vector<reader::Vec3> out;
+  for (double t : theta)
+    out.push_back({std::cos(t), std::sin(t), 0.0});
+  return out;
 }
 
 } // namespace rodbead::synthetic

@@ -4,6 +4,7 @@
 // rotational diffusion, Poisson positions) without running the engine. Frames are appended one at
 // a time, so benchmarks can write files larger than memory.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,7 @@ struct SyntheticHeader {
   nlohmann::json scene = nlohmann::json::object();
   std::uint64_t seed = 1;
   reader::RodGeometry rod_geometry = paper_rod_geometry();
-  int deflate_level = 1;           // 0: no compression
+  int deflate_level = 0; // the engine compresses; tests skip it (zlib set-up per chunk is slow)
   std::string creator = "rodbead"; // another name makes a file the reader must reject
 };
 
@@ -54,5 +55,19 @@ std::string temp_path(const std::string& stem);
 
 // Deletes one link (dataset or group) from a written file, to make a deliberately broken input.
 void remove_object(const std::string& path, const std::string& object);
+
+// Calls an analysis command (e.g. order::run_command) with argv = {"rb-test", args...}.
+void call_command(const std::function<void(int, const char* const*)>& command,
+                  const std::vector<std::string>& args);
+
+// Reading back an analysis result: a whole dataset, and a numeric or string attribute.
+std::vector<double> read_dataset(const std::string& path, const std::string& dataset);
+double read_number_attribute(const std::string& path, const std::string& object,
+                             const std::string& name);
+std::string read_text_attribute(const std::string& path, const std::string& object,
+                                const std::string& name);
+
+// Headings at angles theta: (cos, sin, 0).
+std::vector<reader::Vec3> headings(const std::vector<double>& theta);
 
 } // namespace rodbead::synthetic
