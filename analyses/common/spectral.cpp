@@ -11,6 +11,8 @@
 
 #include <fftw3.h>
 
+#include "stats.hpp"
+
 namespace rodbead::analyses {
 
 namespace {
@@ -191,6 +193,43 @@ std::vector<Peak> find_peaks(std::span<const double> omega, std::span<const doub
   if (peaks.size() > max_peaks)
     peaks.resize(max_peaks);
   return peaks;
+}
+
+LorentzianFit fit_lorentzian(std::span<const double> omega, std::span<const double> power,
+                             const Peak& guess) {
+  const double spacing = omega[1] - omega[0];
+  double centre = guess.omega, width = std::isfinite(guess.width) ? guess.width : 8 * spacing;
+  width = std::max(width, 8 * spacing);
+  double height = guess.height;
+  LorentzianFit fit;
+  const stats::Model lorentzian = [](double w, const std::vector<double>& p) {
+    const double u = (w - p[1]) / p[2];
+    return p[0] / (1 + u * u);
+  };
+  for (int pass = 0; pass < 4; ++pass) {
+    std::vector<double> x, y;
+    for (std::size_t k = 0; k < omega.size(); ++k)
+      if (std::abs(omega[k] - centre) <= 2 * width) {
+        x.push_back(omega[k]);
+        y.push_back(power[k]);
+      }
+    if (x.size() < 5)
+      return fit;
+    try {
+      const auto f = stats::fit_model(lorentzian, {"height", "centre", "half_width"}, x, y,
+                                      {height, centre, 0.5 * width});
+      height = f.params[0];
+      centre = f.params[1];
+      width = 2 * std::abs(f.params[2]);
+      fit = {
+          std::isfinite(width) && width > 0, centre, width, height, f.errors[1], 2 * f.errors[2]};
+    } catch (const std::runtime_error&) {
+      return LorentzianFit{};
+    }
+    if (!fit.ok)
+      return fit;
+  }
+  return fit;
 }
 
 AutocovarianceEstimator::AutocovarianceEstimator(std::size_t length, std::size_t max_lag)

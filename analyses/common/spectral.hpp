@@ -91,6 +91,20 @@ struct Peak {
   double width = 0; // full width at half height, rad/s (NaN if a crossing is missing)
 };
 
+// A Lorentzian h / (1 + ((omega - omega0) / g)^2), of full width 2 g, least-squares fitted
+// (stats::fit_model) to the samples within two widths of the centre, starting from a peak of
+// find_peaks and refitting three times on the range given by the previous fit. Robust where the
+// half-height crossings are not: on a noisy periodogram whose peak spans many samples, the first
+// sample to fall below half height lies well inside the true width. Errors treat the samples as
+// independent; zero padding by P correlates neighbours, so they are ~sqrt(P) too small.
+struct LorentzianFit {
+  bool ok = false; // false when the minimiser failed or the width came out non-positive
+  double omega = 0, width = 0, height = 0; // centre, full width 2 g, height h
+  double omega_error = 0, width_error = 0;
+};
+LorentzianFit fit_lorentzian(std::span<const double> omega, std::span<const double> power,
+                             const Peak& guess);
+
 // Local maxima of `power` (on the ascending grid `omega`) of height >= min_relative_height times
 // the largest, highest first, at most max_peaks of them.
 std::vector<Peak> find_peaks(std::span<const double> omega, std::span<const double> power,

@@ -28,7 +28,7 @@ namespace {
 int run_tool(const std::string& tool, const std::string& args) {
   const auto self = std::filesystem::read_symlink("/proc/self/exe");
   const auto exe = self.parent_path().parent_path() / "bin" / tool;
-  const int status = std::system((exe.string() + " " + args + " >/dev/null 2>&1").c_str());
+  const int status = std::system((exe.string() + " " + args + " >/dev/null").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
