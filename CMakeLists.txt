@@ -2,6 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(rodbead VERSION 0.1.0 LANGUAGES C CXX)
 
 option(RODBEAD_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(RODBEAD_WITH_ANALYSES "Build the analysis executables (analyses/)" ON)
 option(RODBEAD_VALIDATE "Keep internal invariant checks in Release builds" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -31,7 +32,9 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 include(cmake/BuildInfo.cmake)
 
 add_subdirectory(core)
-add_subdirectory(analyses)
+if(RODBEAD_WITH_ANALYSES)
+  add_subdirectory(analyses)
+endif()
 add_subdirectory(pipeline)
 
 if(RODBEAD_BUILD_TESTS)

@@ -1,0 +1,120 @@
+// rodbead bench: fixed reference scenes, a fixed number of steps, one JSON line each with
+// sphere-steps per second per core and wall seconds per simulated second (docs/BENCHMARKS.md).
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "build_info_json.hpp"
+#include "commands.hpp"
+#include "rodbead/scene.hpp"
+#include "rodbead/simulator.hpp"
+
+namespace rodbead::cli {
+namespace {
+
+constexpr const char* kHelp = R"(usage: rodbead bench [--scene NAME] [--steps N] [--warmup N] [--set key=value]...
+
+Runs the reference scenes single-threaded and prints one JSON line per scene:
+  flock_L14       the paper's homogeneous flock state at L = 14 (Phi_r = 0.11, Phi_b = 0.60)
+  beads_only_L14  beads only at Phi_b = 0.60, L = 14
+  flock_L28       as flock_L14 at L = 28
+Each scene is stepped --warmup steps (default 4000, to leave the initial lattice), then timed for
+--steps steps (default 20000). --set overrides a scene key for every scene (e.g. time.dt=1e-5).
+)";
+
+struct BenchScene {
+  const char* name;
+  nlohmann::json scene;
+};
+
+std::vector<BenchScene> reference_scenes() {
+  using nlohmann::json;
+  return {
+      {"flock_L14", json{{"box", {{"L", 14}}}, {"rods", {{"area_fraction", 0.11}}},
+                         {"beads", {{"area_fraction", 0.60}}}}},
+      {"beads_only_L14", json{{"box", {{"L", 14}}}, {"rods", {{"count", 0}}},
+                              {"beads", {{"area_fraction", 0.60}}}}},
+      {"flock_L28", json{{"box", {{"L", 28}}}, {"rods", {{"area_fraction", 0.11}}},
+                         {"beads", {{"area_fraction", 0.60}}}}},
+  };
+}
+
+nlohmann::json stage_fractions(const StageTimes& t) {
+  const double total = t.total();
+  return {{"free_flight", t.free_flight / total}, {"spheres", t.spheres / total},
+          {"neighbours", t.neighbours / total},   {"narrow_phase", t.narrow_phase / total},
+          {"solve", t.solve / total},             {"noise", t.noise / total},
+          {"projection", t.projection / total}};
+}
+
+nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& overrides,
+                       long warmup, long steps) {
+  nlohmann::json scene = bench.scene;
+  apply_overrides(scene, overrides);
+  Simulator sim(build_model(scene, std::string("bench scene ") + bench.name));
+  for (long i = 0; i < warmup; ++i) sim.step();
+  const WorkCounters before = sim.state().work;
+  const auto start = std::chrono::steady_clock::now();
+  for (long i = 0; i < steps; ++i) sim.step();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sim.check_health();
+  const Model& m = sim.model();
+  const double spheres = double(m.rod_count * m.rod.radius.size() + m.bead_count);
+  const WorkCounters& after = sim.state().work;
+  return {{"scene", bench.name},
+          {"rods", m.rod_count},
+          {"beads", m.bead_count},
+          {"spheres", spheres},
+          {"dt", m.dt},
+          {"steps", steps},
+          {"wall_s", wall},
+          {"sphere_steps_per_s_per_core", spheres * steps / wall},
+          {"wall_s_per_sim_s", wall / (steps * m.dt)},
+          {"pairs_per_step", double(after.pair_checks - before.pair_checks) / steps},
+          {"neighbour_rebuilds", after.neighbour_rebuilds - before.neighbour_rebuilds},
+          {"stage_fraction", stage_fractions(sim.times())},
+          {"build", nlohmann::json::parse(build_info_json("rodbead bench", {"core"}))["identity"]}};
+}
+
+}  // namespace
+
+int bench_main(int argc, char** argv) {
+  std::string only;
+  long steps = 20000, warmup = 4000;
+  std::vector<std::string> overrides;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "-h" || arg == "--help") return std::fputs(kHelp, stdout), 0;
+    if (arg == "--build-info") return std::puts(build_info_json("rodbead bench", {"core"}).c_str()), 0;
+    if (arg == "--scene" && has_value) only = argv[++i];
+    else if (arg == "--steps" && has_value) steps = std::atol(argv[++i]);
+    else if (arg == "--warmup" && has_value) warmup = std::atol(argv[++i]);
+    else if (arg == "--set" && has_value) overrides.push_back(argv[++i]);
+    else {
+      std::fprintf(stderr, "rodbead bench: bad argument '%s'\n\n%s", arg.c_str(), kHelp);
+      return 2;
+    }
+  }
+  if (steps <= 0 || warmup < 0) return std::fputs("rodbead bench: --steps must be > 0\n", stderr), 2;
+  bool ran = false;
+  try {
+    for (const auto& bench : reference_scenes()) {
+      if (!only.empty() && only != bench.name) continue;
+      std::puts(run_one(bench, overrides, warmup, steps).dump().c_str());
+      std::fflush(stdout);
+      ran = true;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rodbead bench: %s\n", e.what());
+    return 1;
+  }
+  if (!ran) return std::fprintf(stderr, "rodbead bench: no scene named '%s'\n", only.c_str()), 2;
+  return 0;
+}
+
+}  // namespace rodbead::cli

@@ -1,0 +1,33 @@
+#pragma once
+// Scene files: JSON in, validated constant Model out (docs/scene.md is the schema with units).
+// Every key has a documented default (the paper's), a type and an allowed range; an unknown key,
+// a wrong type or a value outside its range raises SceneError naming the file, the JSON path and
+// what is allowed, before anything is written.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rodbead/model.hpp"
+
+namespace rodbead {
+
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Applies `dotted.key=value` overrides (value parsed as JSON, else taken as a string).
+void apply_overrides(nlohmann::json& scene, const std::vector<std::string>& overrides);
+
+// Validates `scene` (read from `source`, used in messages) and builds the Model.
+Model build_model(const nlohmann::json& scene, const std::string& source);
+
+// Reads the file, applies the overrides and builds the Model.
+Model load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The scene schema as Markdown rows (path, type, default, allowed range, unit, meaning):
+// docs/scene.md is generated from it, so the document cannot drift from the code.
+std::string scene_schema_markdown();
+
+}  // namespace rodbead

@@ -1,0 +1,57 @@
+#pragma once
+// The engine's entry point: a constant Model, a mutable State, and the step that advances the
+// state by one time step (MuJoCo's mj_step(const mjModel*, mjData*)). The step is written in
+// step.cpp as a named list of stages, each timed.
+#include <memory>
+#include <stdexcept>
+
+#include "rodbead/model.hpp"
+#include "rodbead/state.hpp"
+
+namespace rodbead {
+
+// The run cannot go on physically (NaN, a time step too large, particles leaving the gap):
+// the message says what happened, where, and what to change.
+struct NumericalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Seconds spent in each stage of the step, summed since construction.
+struct StageTimes {
+  double free_flight = 0, spheres = 0, neighbours = 0, narrow_phase = 0, solve = 0, noise = 0,
+         projection = 0;
+  double total() const {
+    return free_flight + spheres + neighbours + narrow_phase + solve + noise + projection;
+  }
+};
+
+struct Workspace;  // scratch arrays of the step (step.cpp), sized once
+
+// The initial state the model's `initial` and `seed` ask for (initial_conditions.cpp). Throws
+// std::runtime_error when the particles cannot be placed without overlap.
+State make_initial_state(const Model& model);
+
+class Simulator {
+ public:
+  explicit Simulator(Model model);            // from the model's initial condition
+  Simulator(Model model, State state);        // from a given state (restart, tests)
+  ~Simulator();
+  Simulator(Simulator&&) noexcept;
+
+  const Model& model() const { return model_; }
+  const State& state() const { return state_; }
+  State& state() { return state_; }
+  const StageTimes& times() const { return times_; }
+
+  void step();
+  // Checks the state for NaN, runaway speeds and particles outside the gap; throws NumericalError.
+  void check_health() const;
+
+ private:
+  Model model_;
+  State state_;
+  std::unique_ptr<Workspace> ws_;
+  StageTimes times_;
+};
+
+}  // namespace rodbead

@@ -1,0 +1,59 @@
+#pragma once
+// The mutable State of a run (MuJoCo's mjData): positions, velocities and counters of every body,
+// in contiguous arrays per species (structure of arrays of Vec3). Global particle ids are the
+// array indices in a single-process run: rods 0..Nr-1, beads Nr..Nr+Nb-1; they are written to
+// every output and key the random numbers, so that results never depend on loop order.
+#include <Eigen/Dense>
+#include <cstdint>
+#include <vector>
+
+namespace rodbead {
+
+using Vec3 = Eigen::Vector3d;
+
+struct RodState {
+  std::vector<Vec3> position;          // centre of mass, unwrapped (mm)
+  std::vector<Vec3> velocity;          // mm/s
+  std::vector<Vec3> axis;              // unit vector, tail -> head
+  std::vector<Vec3> angular_velocity;  // rad/s, world frame
+  std::vector<std::uint64_t> plate_impacts;  // counter keying the rod's noise draws
+  std::size_t size() const { return position.size(); }
+  void resize(std::size_t n);
+};
+
+struct BeadState {
+  std::vector<Vec3> position;  // unwrapped (mm)
+  std::vector<Vec3> velocity;
+  std::vector<Vec3> angular_velocity;
+  std::size_t size() const { return position.size(); }
+  void resize(std::size_t n);
+};
+
+// Numerical health, accumulated between output frames and then reset (counted as data).
+struct Diagnostics {
+  double max_overlap_over_diameter = 0;
+  std::uint64_t unresolved_contacts = 0;
+  int max_solver_sweeps = 0;
+  std::uint64_t contact_steps = 0;  // sum over steps of the number of active contacts
+  std::uint64_t energy_clamps = 0;  // restitution phases scaled back so as not to gain energy
+  std::uint64_t steps = 0;
+  void reset() { *this = Diagnostics{}; }
+};
+
+// Work counters per stage: tests read them to check that cost follows the scene.
+struct WorkCounters {
+  std::uint64_t rod_flights = 0, bead_flights = 0;
+  std::uint64_t pair_checks = 0, plate_checks = 0, lid_checks = 0, boundary_checks = 0;
+  std::uint64_t neighbour_rebuilds = 0, noise_draws = 0, solver_sweeps = 0;
+};
+
+struct State {
+  double time = 0;
+  std::int64_t step = 0;
+  RodState rods;
+  BeadState beads;
+  Diagnostics diagnostics;
+  WorkCounters work;
+};
+
+}  // namespace rodbead

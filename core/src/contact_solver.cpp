@@ -1,0 +1,259 @@
+// Contact solver: rigid-body impulses with restitution and Coulomb friction.
+//
+// Model (Stronge, Impact Mechanics, CUP 2000; Mirtich & Canny 1995; solved by sequential impulses
+// as in Catto's Box2D and Moreau-Jean's nonsmooth Gauss-Seidel). For a contact with normal n (from
+// b into a) and lever arms r_a, r_b from the centres of mass, an impulse P applied to a (and -P to
+// b) changes the relative contact velocity u = (v_a + w_a x r_a) - (v_b + w_b x r_b) by K P, with
+//     K = sum_bodies ( m^-1 1 - [r]x I^-1 [r]x ),
+// and changes the kinetic energy by  dE(P) = P.u + (1/2) P.K P  (u before the impulse). The
+// kinetic energy is measured in the frame of the walls (base, lid and side walls all move with
+// the plate velocity V along z), where the walls are at rest: in that frame no wall does work,
+// and a collision must not raise it.
+//
+// Phase 1, compression. Each Gauss-Seidel update of one contact
+//   normal:  dPn = -u_n / k_n, accumulated Pn clamped >= 0;
+//   tangent: dPt = -(T^T K T)^-1 u_t, accumulated Pt projected onto the disk |Pt| <= mu Pn;
+// minimises dE along its direction, so dE <= 0 for the normal update (the clamp keeps dPn between
+// 0 and the minimiser). For the tangent the Euclidean projection onto the disk is not the
+// minimiser in the K metric, so the step is shortened by an exact line search,
+// s = min(1, -dPt.u_t / dPt.K_t.dPt), which keeps dE <= 0 and Pt inside the (convex) disk.
+// Sweeps stop when no update changes a velocity by more than the tolerance, or at the cap.
+//
+// Phase 2, restitution (only contacts that were real impacts, approach speed above the
+// threshold): the normal target is u_n >= -e u_n^-, with u_n^- the approach speed at the start of
+// the step (Newton's law), friction continuing in the enlarged disk |Pt| <= mu (Pn_c + Pn_r).
+// For central impacts (sphere-sphere, sphere-plane) this is exactly Newton's and Poisson's law,
+// with the Coulomb stick/slip result J_t = -min(mu (1+e) |J_n|, m_t |g_t|). For eccentric
+// impacts with friction (a rod's off-axis sphere), Newton's law can gain energy when slip stops
+// or reverses (Stronge 1991). Energy guard: per island of touching bodies, velocities after
+// phase 2 are blended with those after phase 1, v(s) = v_1 + s (v_2 - v_1); E(s) is quadratic in s,
+// and the largest s in [0, 1] with E(s) <= E(before the step) is taken. Restitution is then never
+// a source of energy; each clamp is counted (diagnostics/energy_clamps).
+//
+// Contacts approaching slower than the restitution threshold (a resting contact builds up about
+// (1 + Gamma) g dt per step) are perfectly inelastic: no micro-bouncing of resting contacts.
+#include "contact_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rodbead {
+namespace {
+
+Mat3 cross_matrix(const Vec3& r) {
+  Mat3 m;
+  m << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  return m;
+}
+
+Mat3 body_k(const SolverBody& body, const Vec3& r) {
+  const Mat3 rx = cross_matrix(r);
+  return body.inverse_mass * Mat3::Identity() - rx * body.inverse_inertia * rx;
+}
+
+void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
+  t1 = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
+  t2 = n.cross(t1);
+}
+
+int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
+  if (ws.local_index[body] >= 0) return ws.local_index[body];
+  SolverBody b;
+  b.body = body;
+  b.mass = body_mass(m, body);
+  b.inverse_mass = 1 / b.mass;
+  b.inertia = body_inertia(m, s, body);
+  b.inverse_inertia = body_inverse_inertia(m, s, body);
+  State& mut = const_cast<State&>(s);
+  b.v = b.v_before = body_velocity(m, mut, body);
+  b.w = b.w_before = body_angular_velocity(m, mut, body);
+  b.island = int(ws.bodies.size());
+  ws.local_index[body] = int(ws.bodies.size());
+  ws.bodies.push_back(b);
+  return ws.local_index[body];
+}
+
+Vec3 relative_velocity(const SolverWorkspace& ws, const ContactConstraint& c, double wall_v) {
+  const SolverBody& a = ws.bodies[c.a];
+  Vec3 u = a.v + a.w.cross(c.ra);
+  if (c.b >= 0) {
+    const SolverBody& b = ws.bodies[c.b];
+    u -= b.v + b.w.cross(c.rb);
+  } else {
+    u.z() -= wall_v;
+  }
+  return u;
+}
+
+void apply_impulse(SolverWorkspace& ws, const ContactConstraint& c, const Vec3& p) {
+  SolverBody& a = ws.bodies[c.a];
+  a.v += a.inverse_mass * p;
+  a.w += a.inverse_inertia * c.ra.cross(p);
+  if (c.b < 0) return;
+  SolverBody& b = ws.bodies[c.b];
+  b.v -= b.inverse_mass * p;
+  b.w -= b.inverse_inertia * c.rb.cross(p);
+}
+
+int find_island(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+ContactConstraint make_constraint(const Model& m, const State& s, const Contact& contact,
+                                  double wall_v, SolverWorkspace& ws) {
+  ContactConstraint c;
+  c.a = add_body(m, s, contact.body_a, ws);
+  c.b = contact.body_b >= 0 ? add_body(m, s, contact.body_b, ws) : -1;
+  State& mut = const_cast<State&>(s);
+  c.n = contact.normal;
+  tangent_basis(c.n, c.t1, c.t2);
+  c.ra = contact.point - body_position(m, mut, contact.body_a);
+  Mat3 k = body_k(ws.bodies[c.a], c.ra);
+  if (c.b >= 0) {
+    c.rb = contact.point - (body_position(m, mut, contact.body_b) + contact.shift_b);
+    k += body_k(ws.bodies[c.b], c.rb);
+    ws.island_parent[find_island(ws.island_parent, c.b)] = find_island(ws.island_parent, c.a);
+  } else {
+    c.rb = Vec3::Zero();
+  }
+  c.normal_mass_inv = c.n.dot(k * c.n);
+  Eigen::Matrix<double, 3, 2> t;
+  t << c.t1, c.t2;
+  c.tangent_k = t.transpose() * k * t;
+  c.tangent_mass = c.tangent_k.inverse();
+  c.mu = contact.material.mu;
+  c.approach_speed = std::max(0.0, -relative_velocity(ws, c, wall_v).dot(c.n));
+  c.restitution_target =
+      c.approach_speed > m.restitution_threshold ? contact.material.e * c.approach_speed : 0;
+  return c;
+}
+
+// One normal update; returns the change of the normal relative velocity.
+double solve_normal(SolverWorkspace& ws, ContactConstraint& c, double wall_v, double target,
+                    double& accumulated) {
+  const double un = relative_velocity(ws, c, wall_v).dot(c.n);
+  const double updated = std::max(accumulated - (un - target) / c.normal_mass_inv, 0.0);
+  const double dp = updated - accumulated;
+  accumulated = updated;
+  apply_impulse(ws, c, dp * c.n);
+  return std::abs(dp) * c.normal_mass_inv;
+}
+
+// One tangential update inside the disk |Pt| <= mu Pn; with `guard`, shortened so that the
+// kinetic energy cannot rise. Returns the change of the tangential relative velocity.
+double solve_tangent(SolverWorkspace& ws, ContactConstraint& c, double wall_v, bool guard) {
+  if (c.mu <= 0) return 0;
+  const Vec3 u = relative_velocity(ws, c, wall_v);
+  const Eigen::Vector2d ut(u.dot(c.t1), u.dot(c.t2));
+  const double radius = c.mu * (c.pn_compression + c.pn_restitution);
+  Eigen::Vector2d target = c.pt - c.tangent_mass * ut;
+  if (target.norm() > radius) target *= radius / target.norm();
+  Eigen::Vector2d dp = target - c.pt;
+  if (guard && c.pt.norm() <= radius * (1 + 1e-12)) {
+    const double slope = dp.dot(ut), curvature = dp.dot(c.tangent_k * dp);
+    if (slope >= 0) dp.setZero();
+    else if (curvature > 0) dp *= std::min(1.0, -slope / curvature);
+  }
+  c.pt += dp;
+  apply_impulse(ws, c, dp.x() * c.t1 + dp.y() * c.t2);
+  return (c.tangent_k * dp).norm();
+}
+
+int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitution) {
+  for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
+    double change = 0;
+    for (auto& c : ws.constraints) {
+      if (restitution)
+        change = std::max(change, solve_normal(ws, c, wall_v, c.restitution_target,
+                                               c.pn_restitution));
+      else
+        change = std::max(change, solve_normal(ws, c, wall_v, 0.0, c.pn_compression));
+      change = std::max(change, solve_tangent(ws, c, wall_v, !restitution));
+    }
+    if (change <= m.velocity_tolerance) return sweep;
+  }
+  return m.max_sweeps;
+}
+
+double kinetic_energy(const SolverBody& b, const Vec3& v, const Vec3& w, double wall_v) {
+  const Vec3 rel = v - Vec3(0, 0, wall_v);
+  return 0.5 * b.mass * rel.squaredNorm() + 0.5 * w.dot(b.inertia * w);
+}
+
+// Blends restitution back where it would raise an island's energy; returns the clamp count.
+std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v, std::uint64_t& violations) {
+  const std::size_t n = ws.bodies.size();
+  ws.island_energy_before.assign(n, 0);
+  ws.island_energy_compressed.assign(n, 0);
+  ws.island_a.assign(n, 0);
+  ws.island_b.assign(n, 0);
+  for (auto& b : ws.bodies) {
+    const int root = b.island;
+    const Vec3 dv = b.v - b.v_compressed, dw = b.w - b.w_compressed;
+    ws.island_energy_before[root] += kinetic_energy(b, b.v_before, b.w_before, wall_v);
+    ws.island_energy_compressed[root] += kinetic_energy(b, b.v_compressed, b.w_compressed, wall_v);
+    ws.island_a[root] += b.mass * (b.v_compressed - Vec3(0, 0, wall_v)).dot(dv) +
+                         b.w_compressed.dot(b.inertia * dw);
+    ws.island_b[root] += b.mass * dv.squaredNorm() + dw.dot(b.inertia * dw);
+  }
+  std::uint64_t clamps = 0;
+  std::vector<double>& scale = ws.island_a;  // reused: a -> s once computed
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ws.bodies[i].island != int(i)) continue;
+    const double e0 = ws.island_energy_before[i], e1 = ws.island_energy_compressed[i];
+    const double a = ws.island_a[i], b = ws.island_b[i];
+    const double e2 = e1 + a + 0.5 * b;
+    double s = 1;
+    if (e1 > e0 * (1 + 1e-12)) ++violations;
+    if (e2 > e0 * (1 + 1e-12) && b > 0) {
+      const double room = std::max(0.0, e0 - e1);
+      s = std::clamp((-a + std::sqrt(std::max(0.0, a * a + 2 * b * room))) / b, 0.0, 1.0);
+      ++clamps;
+    }
+    scale[i] = s;
+  }
+  for (auto& b : ws.bodies) {
+    const double s = scale[b.island];
+    if (s == 1) continue;
+    b.v = b.v_compressed + s * (b.v - b.v_compressed);
+    b.w = b.w_compressed + s * (b.w - b.w_compressed);
+  }
+  return clamps;
+}
+
+}  // namespace
+
+SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>& contacts,
+                           double wall_v, SolverWorkspace& ws) {
+  SolveReport report;
+  if (contacts.empty()) return report;
+  ws.local_index.resize(m.rod_count + m.bead_count, -1);
+  ws.bodies.clear();
+  ws.constraints.clear();
+  ws.island_parent.resize(2 * contacts.size());
+  for (std::size_t i = 0; i < ws.island_parent.size(); ++i) ws.island_parent[i] = int(i);
+  for (const auto& contact : contacts) ws.constraints.push_back(make_constraint(m, s, contact, wall_v, ws));
+  for (auto& b : ws.bodies) b.island = find_island(ws.island_parent, b.island);
+
+  report.sweeps = run_sweeps(m, ws, wall_v, false);
+  for (auto& b : ws.bodies) {
+    b.v_compressed = b.v;
+    b.w_compressed = b.w;
+  }
+  const bool any_impact = std::any_of(ws.constraints.begin(), ws.constraints.end(),
+                                      [](const auto& c) { return c.restitution_target > 0; });
+  if (any_impact) report.sweeps += run_sweeps(m, ws, wall_v, true);
+  report.energy_clamps = guard_energy(ws, wall_v, report.energy_violations);
+
+  for (const auto& c : ws.constraints)
+    if (relative_velocity(ws, c, wall_v).dot(c.n) < -m.velocity_tolerance) ++report.unresolved;
+  for (const auto& b : ws.bodies) {
+    body_velocity(m, s, b.body) = b.v;
+    body_angular_velocity(m, s, b.body) = b.w;
+    ws.local_index[b.body] = -1;
+  }
+  return report;
+}
+
+}  // namespace rodbead

@@ -1,0 +1,62 @@
+#pragma once
+// Impulse-based resolution of all contacts of one step, simultaneously, by nonsmooth Gauss-Seidel
+// in two phases (compression, then restitution) with an energy guard. The derivation and the
+// reasons for each choice are at the top of contact_solver.cpp.
+#include <cstdint>
+#include <vector>
+
+#include "bodies.hpp"
+#include "contacts.hpp"
+
+namespace rodbead {
+
+// Hot per-body data copied in for the bodies that have contacts this step (Box2D's b2BodyState).
+struct SolverBody {
+  int body;  // global id
+  double inverse_mass, mass;
+  Mat3 inverse_inertia, inertia;  // world frame
+  Vec3 v, w;                      // lab-frame velocity and angular velocity
+  Vec3 v_before, w_before;        // at the start of the solve
+  Vec3 v_compressed, w_compressed;
+  int island;
+};
+
+// One contact as the solver sees it (Box2D's b2ContactConstraint).
+struct ContactConstraint {
+  int a, b;  // solver-body indices; b = -1 for a wall
+  Vec3 n, t1, t2, ra, rb;
+  double normal_mass_inv;        // k_n = n^T K n
+  Eigen::Matrix2d tangent_mass;  // (T^T K T)^-1
+  Eigen::Matrix2d tangent_k;     // T^T K T
+  double mu, approach_speed, restitution_target;
+  double pn_compression = 0, pn_restitution = 0;
+  Eigen::Vector2d pt = Eigen::Vector2d::Zero();
+};
+
+struct SolverWorkspace {
+  std::vector<SolverBody> bodies;
+  std::vector<ContactConstraint> constraints;
+  std::vector<int> local_index;  // global body id -> solver body, -1 when absent
+  std::vector<int> island_parent;
+  std::vector<double> island_energy_before, island_a, island_b, island_energy_compressed;
+};
+
+struct SolveReport {
+  int sweeps = 0;                 // compression + restitution sweeps
+  std::uint64_t unresolved = 0;   // contacts still approaching faster than the tolerance
+  std::uint64_t energy_clamps = 0;
+  std::uint64_t energy_violations = 0;  // compression alone ended above the initial energy
+};
+
+// Resolves velocities for `contacts` at wall velocity `wall_velocity` (base, lid and side walls
+// move together along z). Writes the new velocities into `state`.
+SolveReport solve_contacts(const Model& model, State& state, const std::vector<Contact>& contacts,
+                           double wall_velocity, SolverWorkspace& ws);
+
+// Removes residual overlap by moving bodies along contact normals (Gauss-Seidel over contacts,
+// `sweeps` times). Velocities are untouched, so no kinetic energy is added. Returns the largest
+// remaining overlap divided by the smaller diameter of the pair.
+double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
+                        double base_z, double lid_z, int sweeps);
+
+}  // namespace rodbead

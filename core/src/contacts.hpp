@@ -1,0 +1,37 @@
+#pragma once
+// Narrow phase: the list of active contacts of one step. A contact is a pair of touching or
+// overlapping spheres of different bodies, or a sphere touching the base, the lid or the lateral
+// wall. Contacts are sorted by (kind, first sphere, second sphere) so that the Gauss-Seidel solver
+// visits them in an order that depends only on the configuration, never on how they were found.
+#include <cstdint>
+#include <vector>
+
+#include "neighbour_list.hpp"
+#include "spheres.hpp"
+
+namespace rodbead {
+
+enum class ContactKind : std::uint8_t { particle = 0, base = 1, lid = 2, outer_wall = 3, inner_wall = 4 };
+
+struct Contact {
+  ContactKind kind;
+  std::int32_t sphere_a, sphere_b;  // sphere_b = -1 for walls
+  std::int32_t body_a, body_b;      // body_b = -1 for walls
+  Vec3 normal;                      // unit, pointing from b (or the wall) into a
+  Vec3 point;                       // contact point (mm, in a's unwrapped frame)
+  double gap;                       // surface separation, negative when overlapping (mm)
+  Material material;
+  Vec3 shift_b;  // periodic shift that brings body b next to a (zero for walls)
+};
+
+struct ContactCounts {
+  std::uint64_t pair_checks = 0, plate_checks = 0, lid_checks = 0, boundary_checks = 0;
+};
+
+// Fills `contacts` (cleared first) with every contact of the current configuration.
+// base_z and lid_z are the plate heights now.
+void find_contacts(const Model& model, const Spheres& spheres, const NeighbourList& list,
+                   double base_z, double lid_z, std::vector<Contact>& contacts,
+                   ContactCounts& counts);
+
+}  // namespace rodbead

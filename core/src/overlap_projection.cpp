@@ -1,0 +1,106 @@
+// Overlap projection (Box2D's nonlinear Gauss-Seidel position pass, without its velocity bias):
+// after the velocities are resolved, any remaining overlap is removed by moving the bodies along
+// the contact normal, shared in proportion to their generalised inverse mass
+//     w = m_a^-1 + (r_a x n).I_a^-1 (r_a x n) + (same for b),
+// with the correction d = -gap / w applied as a translation m^-1 d n and a rotation
+// I^-1 (r x n) d of each body. Only positions move, so kinetic energy is unchanged; the
+// potential energy gained is m g times the overlap removed, of order g dt^2 per step.
+#include <algorithm>
+#include <cmath>
+
+#include "bodies.hpp"
+#include "contact_solver.hpp"
+
+namespace rodbead {
+namespace {
+
+int sphere_in_rod(const Model& m, int sphere) {
+  return m.rod_count ? sphere % int(m.rod.radius.size()) : 0;
+}
+
+double sphere_radius(const Model& m, int body, int sphere) {
+  return is_rod(m, body) ? m.rod.radius[sphere_in_rod(m, sphere)] : m.bead_radius;
+}
+
+struct Geometry {
+  double gap;
+  Vec3 n, point;
+};
+
+Geometry current_geometry(const Model& m, const State& s, const Contact& c, double base_z,
+                          double lid_z) {
+  const Vec3 ca = sphere_centre(m, s, c.body_a, sphere_in_rod(m, c.sphere_a));
+  const double ra = sphere_radius(m, c.body_a, c.sphere_a);
+  const double mid = 0.5 * m.box_length;
+  switch (c.kind) {
+  case ContactKind::base: return {ca.z() - ra - base_z, Vec3::UnitZ(), ca - ra * Vec3::UnitZ()};
+  case ContactKind::lid: return {lid_z - ca.z() - ra, -Vec3::UnitZ(), ca + ra * Vec3::UnitZ()};
+  case ContactKind::outer_wall:
+  case ContactKind::inner_wall: {
+    Vec3 radial(ca.x() - mid, ca.y() - mid, 0);
+    const double rho = radial.norm();
+    radial = rho > 0 ? Vec3(radial / rho) : Vec3(Vec3::UnitX());
+    if (c.kind == ContactKind::outer_wall)
+      return {m.boundary_outer_radius - rho - ra, -radial, ca + ra * radial};
+    return {rho - m.boundary_inner_radius - ra, radial, ca - ra * radial};
+  }
+  case ContactKind::particle: break;
+  }
+  const Vec3 cb = sphere_centre(m, s, c.body_b, sphere_in_rod(m, c.sphere_b)) + c.shift_b;
+  const double rb = sphere_radius(m, c.body_b, c.sphere_b);
+  Vec3 d = ca - cb;
+  const double dist = d.norm();
+  const Vec3 n = dist > 0 ? Vec3(d / dist) : Vec3(Vec3::UnitZ());
+  const double gap = dist - ra - rb;
+  return {gap, n, ca - n * (ra + 0.5 * gap)};
+}
+
+void move_body(const Model& m, State& s, int body, const Vec3& r, const Vec3& push) {
+  body_position(m, s, body) += push / body_mass(m, body);
+  if (!is_rod(m, body)) return;  // a sphere's orientation does not enter its geometry
+  const Vec3 turn = rod_inverse_inertia(m, s.rods.axis[body]) * r.cross(push);
+  Vec3& axis = s.rods.axis[body];
+  axis = (axis + turn.cross(axis)).normalized();
+}
+
+double generalised_inverse_mass(const Model& m, const State& s, int body, const Vec3& r,
+                                const Vec3& n) {
+  const Vec3 rn = r.cross(n);
+  const double rotation = is_rod(m, body) ? rn.dot(rod_inverse_inertia(m, s.rods.axis[body]) * rn)
+                                          : 0.0;  // through a sphere's centre: no torque
+  return 1 / body_mass(m, body) + rotation;
+}
+
+double smaller_diameter(const Model& m, const Contact& c) {
+  const double ra = sphere_radius(m, c.body_a, c.sphere_a);
+  if (c.body_b < 0) return 2 * ra;
+  return 2 * std::min(ra, sphere_radius(m, c.body_b, c.sphere_b));
+}
+
+}  // namespace
+
+double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
+                        double base_z, double lid_z, int sweeps) {
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (const auto& c : contacts) {
+      const Geometry g = current_geometry(m, s, c, base_z, lid_z);
+      if (g.gap >= 0) continue;
+      const Vec3 ra = g.point - body_position(m, s, c.body_a);
+      double w = generalised_inverse_mass(m, s, c.body_a, ra, g.n);
+      Vec3 rb = Vec3::Zero();
+      if (c.body_b >= 0) {
+        rb = g.point - (body_position(m, s, c.body_b) + c.shift_b);
+        w += generalised_inverse_mass(m, s, c.body_b, rb, g.n);
+      }
+      const Vec3 push = (-g.gap / w) * g.n;
+      move_body(m, s, c.body_a, ra, push);
+      if (c.body_b >= 0) move_body(m, s, c.body_b, rb, -push);
+    }
+  }
+  double worst = 0;
+  for (const auto& c : contacts)
+    worst = std::max(worst, -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c));
+  return worst;
+}
+
+}  // namespace rodbead

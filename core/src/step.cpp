@@ -1,0 +1,154 @@
+// The step, as a named list of stages (Box2D's solver stages):
+//   1. free flight      ballistic motion and torque-free rotation over dt
+//   2. plates           base and lid move to t + dt
+//   3. spheres          constituent sphere centres from the body poses
+//   4. neighbours       Verlet list refreshed when something moved more than half the skin
+//   5. narrow phase     every overlapping sphere pair, sphere-plate and sphere-wall contact
+//   6. solve            impulses: compression, restitution, energy guard (contact_solver.cpp)
+//   7. noise            rotational kicks at rod-plate impacts (plate_noise.cpp)
+//   8. projection       residual overlap removed without touching velocities
+// A stage that the scene does not need costs nothing: no beads, no bead loops; no lid, no lid
+// pass; eps = 0, no random numbers; no lateral wall, no wall pass.
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "contact_solver.hpp"
+#include "contacts.hpp"
+#include "free_flight.hpp"
+#include "neighbour_list.hpp"
+#include "plate_noise.hpp"
+#include "rodbead/simulator.hpp"
+#include "spheres.hpp"
+
+namespace rodbead {
+
+struct Workspace {
+  Spheres spheres;
+  NeighbourList neighbours;
+  std::vector<Contact> contacts;
+  SolverWorkspace solver;
+  NoiseScratch noise;
+};
+
+namespace {
+
+class StageTimer {
+ public:
+  explicit StageTimer(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double& sink_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+void init_workspace(const Model& m, Workspace& ws) {
+  init_spheres(m, ws.spheres);
+  init_neighbour_list(m, ws.neighbours);
+}
+
+}  // namespace
+
+Simulator::Simulator(Model model) : Simulator(model, make_initial_state(model)) {}
+
+Simulator::Simulator(Model model, State state)
+    : model_(std::move(model)), state_(std::move(state)), ws_(std::make_unique<Workspace>()) {
+  init_workspace(model_, *ws_);
+}
+
+Simulator::~Simulator() = default;
+Simulator::Simulator(Simulator&&) noexcept = default;
+
+void Simulator::step() {
+  const Model& m = model_;
+  State& s = state_;
+  Workspace& ws = *ws_;
+  {
+    StageTimer t(times_.free_flight);
+    if (m.rod_count) free_flight_rods(m, s.rods, m.dt), s.work.rod_flights += m.rod_count;
+    if (m.bead_count) free_flight_beads(m, s.beads, m.dt), s.work.bead_flights += m.bead_count;
+  }
+  s.step += 1;
+  s.time = s.step * m.dt;  // no accumulated round-off in the plate phase
+  const double base_z = m.base_height(s.time), lid_z = base_z + m.gap;
+  {
+    StageTimer t(times_.spheres);
+    update_spheres(m, s, ws.spheres);
+  }
+  {
+    StageTimer t(times_.neighbours);
+    if (refresh_neighbour_list(ws.spheres, ws.neighbours)) ++s.work.neighbour_rebuilds;
+  }
+  ContactCounts counts;
+  {
+    StageTimer t(times_.narrow_phase);
+    find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, ws.contacts, counts);
+  }
+  s.work.pair_checks += counts.pair_checks;
+  s.work.plate_checks += counts.plate_checks;
+  s.work.lid_checks += counts.lid_checks;
+  s.work.boundary_checks += counts.boundary_checks;
+  if (!ws.contacts.empty()) {
+    SolveReport report;
+    {
+      StageTimer t(times_.solve);
+      report = solve_contacts(m, s, ws.contacts, m.base_velocity(s.time), ws.solver);
+    }
+    {
+      StageTimer t(times_.noise);
+      s.work.noise_draws += apply_plate_noise(m, s, ws.contacts, ws.solver.constraints, ws.noise);
+    }
+    double overlap;
+    {
+      StageTimer t(times_.projection);
+      overlap = project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps);
+    }
+    Diagnostics& d = s.diagnostics;
+    d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
+    d.unresolved_contacts += report.unresolved;
+    d.max_solver_sweeps = std::max(d.max_solver_sweeps, report.sweeps);
+    d.contact_steps += ws.contacts.size();
+    d.energy_clamps += report.energy_clamps;
+    s.work.solver_sweeps += report.sweeps;
+  }
+  ++s.diagnostics.steps;
+}
+
+namespace {
+
+template <class V> bool finite(const V& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+[[noreturn]] void stop(const State& s, const std::string& what) {
+  std::ostringstream out;
+  out << "at t = " << s.time << " s (step " << s.step << "): " << what;
+  throw NumericalError(out.str());
+}
+
+}  // namespace
+
+void Simulator::check_health() const {
+  const Model& m = model_;
+  const State& s = state_;
+  const double base_z = m.base_height(s.time), lid_z = base_z + m.gap;
+  const double smallest = m.rod_count ? m.rod.radius.back() : m.bead_radius;
+  const double speed_limit = 0.1 * smallest / m.dt;  // a tenth of the smallest radius per step
+  auto check_body = [&](const char* kind, std::size_t i, const Vec3& x, const Vec3& v, double r) {
+    if (!finite(x) || !finite(v))
+      stop(s, std::string("non-finite position or velocity of ") + kind + " " + std::to_string(i));
+    if (v.norm() > speed_limit)
+      stop(s, std::string(kind) + " " + std::to_string(i) + " moves at " +
+                  std::to_string(v.norm()) + " mm/s, over a tenth of the smallest radius per "
+                  "step: the time step is too large, reduce /time/dt");
+    if (x.z() < base_z - r || (m.lid && x.z() > lid_z + r))
+      stop(s, std::string(kind) + " " + std::to_string(i) + " left the gap between the plates");
+  };
+  for (std::size_t r = 0; r < s.rods.size(); ++r)
+    check_body("rod", r, s.rods.position[r], s.rods.velocity[r], m.rod.radius.front());
+  for (std::size_t b = 0; b < s.beads.size(); ++b)
+    check_body("bead", b, s.beads.position[b], s.beads.velocity[b], m.bead_radius);
+}
+
+}  // namespace rodbead
