@@ -35,6 +35,13 @@ foreach(src ${TEST_SOURCES})
   gtest_discover_tests(pipeline_${stem} PROPERTIES LABELS pipeline DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The end-to-end test runs the real engine and rb-order from this build when both exist.
+if(TARGET rodbead_cli AND TARGET rb-order AND TARGET pipeline_test_end_to_end)
+  target_compile_definitions(pipeline_test_end_to_end PRIVATE
+    RB_REAL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(pipeline_test_end_to_end rodbead rb-order)
+endif()
+
 # The runner-overhead benchmark behind docs/BENCHMARKS.md's "Pipeline" section (not a test).
 add_executable(bench_pipeline bench_pipeline.cpp)
 target_link_libraries(bench_pipeline PRIVATE rb_pipeline_test_support)
