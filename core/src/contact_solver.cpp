@@ -10,14 +10,16 @@
 // the plate velocity V along z), where the walls are at rest: in that frame no wall does work,
 // and a collision must not raise it.
 //
-// Phase 1, compression. Each Gauss-Seidel update of one contact
+// Phase 1, compression. Each Gauss-Seidel update of one contact proposes
 //   normal:  dPn = -u_n / k_n, accumulated Pn clamped >= 0;
-//   tangent: dPt = -(T^T K T)^-1 u_t, accumulated Pt projected onto the disk |Pt| <= mu Pn;
-// minimises dE along its direction, so dE <= 0 for the normal update (the clamp keeps dPn between
-// 0 and the minimiser). For the tangent the Euclidean projection onto the disk is not the
-// minimiser in the K metric, so the step is shortened by an exact line search,
-// s = min(1, -dPt.u_t / dPt.K_t.dPt), which keeps dE <= 0 and Pt inside the (convex) disk.
-// Sweeps stop when no update changes a velocity by more than the tolerance, or at the cap.
+//   tangent: dPt = -(T^T K T)^-1 u_t (u_t after the normal change), accumulated Pt projected
+//            onto the disk |Pt| <= mu Pn;
+// the old and the proposed impulse both lie in the (convex) friction cone, and the step taken
+// along the segment between them is the exact minimiser of dE, s = min(1, -dP.u / dP.K.dP), so
+// no update raises the energy and the cone is never left (a plain projection can release
+// energy when another contact's push shrinks this one's cone). For a sphere pair (K block-
+// diagonal in n, t) s = 1 and the update is the textbook one. Sweeps stop when no update changes
+// a contact velocity by more than the tolerance, or at the cap.
 //
 // Phase 2, restitution (only contacts that were real impacts, approach speed above the
 // threshold): the normal target is u_n >= -e u_n^-, with u_n^- the approach speed at the start of
@@ -117,11 +119,11 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   } else {
     c.rb = Vec3::Zero();
   }
+  c.k = k;
   c.normal_mass_inv = c.n.dot(k * c.n);
   Eigen::Matrix<double, 3, 2> t;
   t << c.t1, c.t2;
-  c.tangent_k = t.transpose() * k * t;
-  c.tangent_mass = c.tangent_k.inverse();
+  c.tangent_mass = (t.transpose() * k * t).inverse();
   c.mu = contact.material.mu;
   c.approach_speed = std::max(0.0, -relative_velocity(ws, c, wall_v).dot(c.n));
   c.restitution_target =
@@ -129,48 +131,43 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   return c;
 }
 
-// One normal update; returns the change of the normal relative velocity.
-double solve_normal(SolverWorkspace& ws, ContactConstraint& c, double wall_v, double target,
-                    double& accumulated) {
-  const double un = relative_velocity(ws, c, wall_v).dot(c.n);
-  const double updated = std::max(accumulated - (un - target) / c.normal_mass_inv, 0.0);
-  const double dp = updated - accumulated;
-  accumulated = updated;
-  apply_impulse(ws, c, dp * c.n);
-  return std::abs(dp) * c.normal_mass_inv;
-}
-
-// One tangential update inside the disk |Pt| <= mu Pn; with `guard`, shortened so that the
-// kinetic energy cannot rise. Returns the change of the tangential relative velocity.
-double solve_tangent(SolverWorkspace& ws, ContactConstraint& c, double wall_v, bool guard) {
-  if (c.mu <= 0) return 0;
+// One Gauss-Seidel update of one contact: the normal impulse of the current phase towards its
+// target (clamped >= 0), then the tangential impulse towards sticking given that normal change
+// (projected onto the disk |Pt| <= mu Pn). Both the old and the new impulse lie in the friction
+// cone, so every point of the segment between them does too. In the compression phase the step
+// along that segment is the exact minimiser of the kinetic energy, s = -dP.u / dP.K.dP clamped
+// to [0, 1], so no update raises the energy. Returns the change of the contact velocity.
+double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, bool restitution) {
   const Vec3 u = relative_velocity(ws, c, wall_v);
-  const Eigen::Vector2d ut(u.dot(c.t1), u.dot(c.t2));
-  const double radius = c.mu * (c.pn_compression + c.pn_restitution);
-  Eigen::Vector2d target = c.pt - c.tangent_mass * ut;
-  if (target.norm() > radius) target *= radius / target.norm();
-  Eigen::Vector2d dp = target - c.pt;
-  if (guard && c.pt.norm() <= radius * (1 + 1e-12)) {
-    const double slope = dp.dot(ut), curvature = dp.dot(c.tangent_k * dp);
-    if (slope >= 0) dp.setZero();
-    else if (curvature > 0) dp *= std::min(1.0, -slope / curvature);
+  double& pn = restitution ? c.pn_restitution : c.pn_compression;
+  const double target = restitution ? c.restitution_target : 0.0;
+  const double dpn = std::max(pn - (u.dot(c.n) - target) / c.normal_mass_inv, 0.0) - pn;
+  Eigen::Vector2d dpt = Eigen::Vector2d::Zero();
+  if (c.mu > 0) {
+    const Vec3 u_after_normal = u + c.k * (dpn * c.n);
+    const Eigen::Vector2d ut(u_after_normal.dot(c.t1), u_after_normal.dot(c.t2));
+    const double radius = c.mu * (c.pn_compression + c.pn_restitution + dpn);
+    Eigen::Vector2d pt = c.pt - c.tangent_mass * ut;
+    if (pt.norm() > radius) pt *= radius / pt.norm();
+    dpt = pt - c.pt;
   }
-  c.pt += dp;
-  apply_impulse(ws, c, dp.x() * c.t1 + dp.y() * c.t2);
-  return (c.tangent_k * dp).norm();
+  Vec3 dp = dpn * c.n + dpt.x() * c.t1 + dpt.y() * c.t2;
+  double step = 1;
+  if (!restitution) {
+    const double slope = dp.dot(u), curvature = dp.dot(c.k * dp);
+    step = slope >= 0 ? 0.0 : curvature > 0 ? std::min(1.0, -slope / curvature) : 1.0;
+  }
+  pn += step * dpn;
+  c.pt += step * dpt;
+  dp *= step;
+  apply_impulse(ws, c, dp);
+  return (c.k * dp).norm();
 }
 
 int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitution) {
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
-    for (auto& c : ws.constraints) {
-      if (restitution)
-        change = std::max(change, solve_normal(ws, c, wall_v, c.restitution_target,
-                                               c.pn_restitution));
-      else
-        change = std::max(change, solve_normal(ws, c, wall_v, 0.0, c.pn_compression));
-      change = std::max(change, solve_tangent(ws, c, wall_v, !restitution));
-    }
+    for (auto& c : ws.constraints) change = std::max(change, solve_contact(ws, c, wall_v, restitution));
     if (change <= m.velocity_tolerance) return sweep;
   }
   return m.max_sweeps;

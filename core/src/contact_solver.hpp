@@ -25,9 +25,9 @@ struct SolverBody {
 struct ContactConstraint {
   int a, b;  // solver-body indices; b = -1 for a wall
   Vec3 n, t1, t2, ra, rb;
+  Mat3 k;                        // relative-velocity change per unit impulse
   double normal_mass_inv;        // k_n = n^T K n
   Eigen::Matrix2d tangent_mass;  // (T^T K T)^-1
-  Eigen::Matrix2d tangent_k;     // T^T K T
   double mu, approach_speed, restitution_target;
   double pn_compression = 0, pn_restitution = 0;
   Eigen::Vector2d pt = Eigen::Vector2d::Zero();

@@ -307,7 +307,7 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   const json& solver = scene.at("solver");
   m.restitution_threshold = solver.contains("restitution_threshold")
                                 ? solver.at("restitution_threshold").get<double>()
-                                : 2 * (1 + m.gamma()) * m.gravity * m.dt;
+                                : 2 * (m.gravity + m.amplitude * m.omega() * m.omega()) * m.dt;
 }
 
 }  // namespace
