@@ -203,7 +203,8 @@ private:
     const ordered_json* node = preset_patch_.contains(stage) ? &preset_patch_[stage] : nullptr;
     std::string tail;
     for (const auto& token : tokens) {
-      tail += "/" + pointer_token(token);
+      tail += '/';
+      tail += pointer_token(token);
       if (node && node->is_object() && node->contains(token))
         node = &(*node)[token];
       else
