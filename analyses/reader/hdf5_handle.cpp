@@ -49,13 +49,15 @@ std::string read_string_attribute(hid_t attribute) {
     H5free_memory(text);
     return out;
   }
+  // One byte more than stored, so that a NULLPAD or SPACEPAD string of full length keeps its last
+  // character when HDF5 converts it to a NUL-terminated one.
   const std::size_t size = H5Tget_size(type.get());
-  std::string out(size, '\0');
+  std::string out(size + 1, '\0');
   Handle memtype = type_handle(H5Tcopy(H5T_C_S1));
-  H5Tset_size(memtype.get(), size);
+  H5Tset_size(memtype.get(), size + 1);
   if (H5Aread(attribute, memtype.get(), out.data()) < 0)
     throw std::runtime_error("unreadable string attribute");
-  out.resize(out.find('\0') == std::string::npos ? size : out.find('\0'));
+  out.resize(out.find('\0'));
   return out;
 }
 

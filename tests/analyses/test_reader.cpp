@@ -204,3 +204,21 @@ TEST(CommandLine, IsStrict) {
   const char* dangling[] = {"rb", "--out"};
   EXPECT_THROW(reader::CommandLine(2, dangling, specs), std::invalid_argument);
 }
+
+TEST(Hdf5, ReadsAFullLengthNullPaddedStringWhole) {
+  // The engine writes "rodbead" as a 7-byte NULLPAD string: no room for a terminator.
+  const std::string path = synthetic::temp_path("strpad.h5");
+  h5::Handle file =
+      h5::file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  h5::Handle type = h5::type_handle(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), 7);
+  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+  h5::Handle space = h5::space_handle(H5Screate(H5S_SCALAR));
+  h5::Handle attribute = h5::attribute_handle(
+      H5Acreate2(file.get(), "name", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  H5Awrite(attribute.get(), type.get(), "rodbead");
+  EXPECT_EQ(h5::read_string_attribute(attribute.get()), "rodbead");
+  attribute.reset();
+  file.reset();
+  std::filesystem::remove(path);
+}
