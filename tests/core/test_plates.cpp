@@ -1,0 +1,147 @@
+// Beads and the vibrating base: resting contact without creep, the bouncing bead against an exact
+// event-driven reference, and no horizontal forcing from horizontal plates.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "rodbead/simulator.hpp"
+#include "scene_builders.hpp"
+
+using namespace rodbead;
+using rodbead::testing::model_with;
+
+TEST(Plates, BeadAtRestOnStillPlateStaysAtRest) {
+  const Model m = model_with({{"beads", {{"count", 1}}}, {"plates", {{"amplitude", 0.0}}}});
+  State s = rodbead::testing::empty_state(m);
+  const Vec3 start(20, 20, m.bead_radius);  // base at z = 0 when a0 = 0
+  s.beads.position[0] = start;
+  Simulator sim(m, s);
+  const int steps = int(1.0 / m.dt);  // one simulated second
+  double worst_drift = 0, worst_speed = 0;
+  for (int i = 0; i < steps; ++i) {
+    sim.step();
+    worst_drift = std::max(worst_drift, (sim.state().beads.position[0] - start).norm());
+    worst_speed = std::max(worst_speed, sim.state().beads.velocity[0].norm());
+  }
+  // Each step gravity opens an overlap of g dt^2 / 2 = 1.2e-7 mm, closed exactly by projection;
+  // measured drift 0 and speed 0 (no jitter: approach g dt = 0.05 mm/s is below the threshold).
+  EXPECT_LT(worst_drift, 1e-12);
+  EXPECT_LT(worst_speed, 1e-12);
+}
+
+namespace {
+
+// Exact event-driven reference: ballistic flight between impacts on the plate
+// z_p(t) = a0 cos(w t) + a0, impact law v+ - V = -e (v- - V). Returns the first `count` impact
+// times for a bead released at rest with its bottom at height h0 at t = 0.
+std::vector<double> reference_impacts(const Model& m, double h0, int count) {
+  const double g = m.gravity, r = m.bead_radius, e = m.bead_wall.e;
+  double t0 = 0, z0 = m.base_height(0) + h0 + r, v0 = 0;
+  std::vector<double> impacts;
+  auto gap = [&](double t) {
+    const double dt = t - t0;
+    return z0 + v0 * dt - 0.5 * g * dt * dt - r - m.base_height(t);
+  };
+  while (int(impacts.size()) < count) {
+    double a = t0 + 1e-9, step = 1e-6;
+    while (gap(a + step) > 0) a += step;  // bracket the first crossing
+    double b = a + step;
+    for (int i = 0; i < 200; ++i) {  // bisection to round-off
+      const double mid = 0.5 * (a + b);
+      (gap(mid) > 0 ? a : b) = mid;
+    }
+    const double t = 0.5 * (a + b);
+    const double v = v0 - g * (t - t0), plate_v = m.base_velocity(t);
+    impacts.push_back(t);
+    z0 = r + m.base_height(t);
+    v0 = plate_v - e * (v - plate_v);
+    t0 = t;
+  }
+  return impacts;
+}
+
+// Impact times of the engine's trajectory: in each step where the bead's vertical velocity jumps
+// up, the time within the step at which its ballistic flight from the step's start meets the
+// plate (so that the comparison measures the dynamics, not the time grid).
+std::vector<double> engine_impacts(double dt, double h0, int count) {
+  const Model m = model_with({{"beads", {{"count", 1}}},
+                              {"plates", {{"lid", false}}},
+                              {"time", {{"dt", dt}, {"output_interval", 0.01}}}});
+  State s = rodbead::testing::empty_state(m);
+  s.beads.position[0] = Vec3(20, 20, m.base_height(0) + m.bead_radius + h0);
+  Simulator sim(m, s);
+  std::vector<double> impacts;
+  while (int(impacts.size()) < count && sim.state().time < 0.2) {
+    const double t = sim.state().time, z = sim.state().beads.position[0].z();
+    const double vz = sim.state().beads.velocity[0].z();
+    sim.step();
+    if (sim.state().beads.velocity[0].z() <= vz) continue;
+    auto gap = [&](double tau) {
+      return z + vz * tau - 0.5 * m.gravity * tau * tau - m.bead_radius - m.base_height(t + tau);
+    };
+    double a = 0, b = dt;
+    if (gap(a) <= 0) b = 0;
+    for (int i = 0; i < 100 && b > 0; ++i) (gap(0.5 * (a + b)) > 0 ? a : b) = 0.5 * (a + b);
+    impacts.push_back(t + b);
+  }
+  return impacts;
+}
+
+double worst_error(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
+}
+
+}  // namespace
+
+TEST(Plates, BouncingBeadMatchesEventDrivenReference) {
+  const Model m = model_with({{"beads", {{"count", 1}}}, {"plates", {{"lid", false}}}});
+  const double h0 = 0.2;
+  const int impacts = 3;  // later impacts chatter: intervals shrink and errors are amplified
+  const auto reference = reference_impacts(m, h0, impacts);
+  std::vector<double> errors;
+  for (double dt : {8e-6, 4e-6, 2e-6, 1e-6}) {
+    const auto engine = engine_impacts(dt, h0, impacts);
+    ASSERT_EQ(engine.size(), reference.size()) << "dt " << dt;
+    errors.push_back(worst_error(engine, reference));
+    // An impact is resolved at the end of the step in which the overlap opens, with the plate's
+    // position and velocity of that moment: an O(dt) error in the next flight, amplified by the
+    // bounce sequence. Measured worst errors over the first three impacts: 30, 7.0, 7.0, 3.8 us
+    // for dt = 8, 4, 2, 1 us (which step an impact falls in makes single halvings noisy).
+    EXPECT_LT(errors.back(), 5 * dt) << "dt " << dt;
+  }
+  // First order overall: 8x smaller dt, error down by 8 (measured); require at least 4.
+  EXPECT_LT(errors.back(), 0.25 * errors.front());
+}
+
+TEST(Plates, HorizontalPlatesNeverPushSideways) {
+  // Beads between the vibrating plates with a small horizontal velocity (or none). Normal
+  // impulses from horizontal plates pass through a sphere's centre along z, so they never touch
+  // v_xy or omega; friction only dissipates. Hence E_h = m |v_xy|^2 / 2 + I |omega|^2 / 2 never
+  // grows (the speed alone may: a bead with top-spin is thrown forward by the base), and a bead
+  // without horizontal motion never moves sideways.
+  const Model m = model_with({{"beads", {{"count", 2}}}, {"box", {{"L", 20}}}});
+  State s = rodbead::testing::empty_state(m);
+  s.beads.position[0] = Vec3(20, 20, m.base_height(0) + m.bead_radius + 0.1);
+  s.beads.position[1] = Vec3(60, 60, m.base_height(0) + m.bead_radius + 0.05);
+  s.beads.velocity[0] = Vec3(1.0, -0.5, 0);
+  Simulator sim(m, s);
+  auto horizontal_energy = [&](const State& st) {
+    const Vec3& v = st.beads.velocity[0];
+    return 0.5 * m.bead_mass * (v.x() * v.x() + v.y() * v.y()) +
+           0.5 * m.bead_inertia * st.beads.angular_velocity[0].squaredNorm();
+  };
+  double energy = horizontal_energy(sim.state());
+  const double start = energy;
+  for (int i = 0; i < 100000; ++i) {
+    sim.step();
+    const double now = horizontal_energy(sim.state());
+    ASSERT_LE(now, energy * (1 + 1e-12)) << "step " << i;
+    energy = now;
+  }
+  EXPECT_LT(energy, start);  // friction did act
+  EXPECT_EQ(sim.state().beads.position[1].x(), 60.0);
+  EXPECT_EQ(sim.state().beads.position[1].y(), 60.0);
+}
