@@ -164,13 +164,43 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, b
   return (c.k * dp).norm();
 }
 
-int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitution) {
+// Sweeps one island's constraints (indices [begin, end) of ws.island_order) until no update
+// changes a contact velocity by more than the tolerance, or the cap; returns the sweeps used.
+int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::size_t end,
+                 double wall_v, bool restitution) {
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
-    for (auto& c : ws.constraints) change = std::max(change, solve_contact(ws, c, wall_v, restitution));
+    for (std::size_t k = begin; k < end; ++k)
+      change = std::max(change, solve_contact(ws, ws.constraints[ws.island_order[k]], wall_v, restitution));
     if (change <= m.velocity_tolerance) return sweep;
   }
   return m.max_sweeps;
+}
+
+// Islands are independent (they share no body), so each is swept to its own convergence; the
+// sweep count reported is the largest over islands.
+int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitution) {
+  int most = 0;
+  for (std::size_t k = 0; k < ws.island_order.size();) {
+    const int island = ws.bodies[ws.constraints[ws.island_order[k]].a].island;
+    std::size_t end = k;
+    bool impact = false;
+    while (end < ws.island_order.size() &&
+           ws.bodies[ws.constraints[ws.island_order[end]].a].island == island)
+      impact |= ws.constraints[ws.island_order[end++]].restitution_target > 0;
+    if (!restitution || impact) most = std::max(most, sweep_island(m, ws, k, end, wall_v, restitution));
+    k = end;
+  }
+  return most;
+}
+
+// Constraint indices grouped by island, in contact order within each island (deterministic).
+void order_by_island(SolverWorkspace& ws) {
+  ws.island_order.resize(ws.constraints.size());
+  for (std::size_t i = 0; i < ws.constraints.size(); ++i) ws.island_order[i] = int(i);
+  std::stable_sort(ws.island_order.begin(), ws.island_order.end(), [&](int x, int y) {
+    return ws.bodies[ws.constraints[x].a].island < ws.bodies[ws.constraints[y].a].island;
+  });
 }
 
 double kinetic_energy(const SolverBody& b, const Vec3& v, const Vec3& w, double wall_v) {
@@ -232,6 +262,7 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   for (std::size_t i = 0; i < ws.island_parent.size(); ++i) ws.island_parent[i] = int(i);
   for (const auto& contact : contacts) ws.constraints.push_back(make_constraint(m, s, contact, wall_v, ws));
   for (auto& b : ws.bodies) b.island = find_island(ws.island_parent, b.island);
+  order_by_island(ws);
 
   report.sweeps = run_sweeps(m, ws, wall_v, false);
   for (auto& b : ws.bodies) {

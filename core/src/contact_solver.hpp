@@ -38,6 +38,7 @@ struct SolverWorkspace {
   std::vector<ContactConstraint> constraints;
   std::vector<int> local_index;  // global body id -> solver body, -1 when absent
   std::vector<int> island_parent;
+  std::vector<int> island_order;  // constraint indices grouped by island
   std::vector<double> island_energy_before, island_a, island_b, island_energy_compressed;
 };
 

@@ -30,7 +30,7 @@ struct ContactCounts {
 
 // Fills `contacts` (cleared first) with every contact of the current configuration.
 // base_z and lid_z are the plate heights now.
-void find_contacts(const Model& model, const Spheres& spheres, const NeighbourList& list,
+void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& list,
                    double base_z, double lid_z, std::vector<Contact>& contacts,
                    ContactCounts& counts);
 

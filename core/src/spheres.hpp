@@ -1,8 +1,10 @@
 #pragma once
-// The constituent spheres of every body, as a structure of arrays rebuilt from the bodies at each
-// step: rods' spheres first (rod r owns spheres r*K .. r*K+K-1, K spheres per rod), then one
-// sphere per bead. Positions are unwrapped (periodic images are handled by the neighbour list's
-// shifts), so a sphere's coordinates are continuous in time.
+// The constituent spheres of every body, rebuilt from the bodies at each step: rods' spheres
+// first (rod r owns spheres r*K .. r*K+K-1, K spheres per rod), then one sphere per bead.
+// Centre and radius share one 32-byte record, so a pair test touches two cache lines.
+// Positions are unwrapped (periodic images are handled by the neighbour list's shifts), so a
+// sphere's coordinates are continuous in time. The update also measures how far spheres moved,
+// which drives the neighbour list's rebuilds and its pair schedule.
 #include <cstdint>
 #include <vector>
 
@@ -11,22 +13,26 @@
 
 namespace rodbead {
 
-struct Spheres {
-  std::size_t rod_spheres = 0;   // Nr * K
-  std::size_t per_rod = 0;       // K
-  std::vector<double> x, y, z;   // mm, unwrapped
-  std::vector<double> radius;    // mm
-  std::vector<std::int32_t> body;  // rods 0..Nr-1, beads Nr..
+struct alignas(32) SphereCentre {
+  double x, y, z, radius;
+};
 
-  std::size_t size() const { return x.size(); }
+struct Spheres {
+  std::size_t rod_spheres = 0;     // Nr * K
+  std::size_t per_rod = 0;         // K
+  std::vector<SphereCentre> centre;  // mm, unwrapped
+  std::vector<std::int32_t> body;  // rods 0..Nr-1, beads Nr..
+  // Set by update_spheres: the largest move of any sphere in the last step, and since `anchor`.
+  double max_step_move = 0, max_anchor_move = 0;
+  std::vector<SphereCentre> anchor;  // centres at the last neighbour-list build
+
+  std::size_t size() const { return centre.size(); }
   bool is_rod_sphere(std::size_t s) const { return s < rod_spheres; }
-  // Sphere k of a rod sits at position + offset[k] * axis.
-  int rod_sphere_index(std::size_t s) const { return int(s % per_rod); }
 };
 
 // Sizes the arrays once (radii and owners never change).
 void init_spheres(const Model& model, Spheres& spheres);
-// Recomputes every sphere centre from the bodies (no allocation).
+// Recomputes every sphere centre from the bodies and measures the moves (no allocation).
 void update_spheres(const Model& model, const State& state, Spheres& spheres);
 
 }  // namespace rodbead

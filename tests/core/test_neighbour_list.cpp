@@ -23,10 +23,11 @@ std::set<std::pair<int, int>> brute_force_overlaps(const Model& m, const Spheres
   for (std::size_t i = 0; i < s.size(); ++i)
     for (std::size_t j = i + 1; j < s.size(); ++j) {
       if (s.body[i] == s.body[j]) continue;
-      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const SphereCentre &a = s.centre[i], &b = s.centre[j];
+      double dx = a.x - b.x, dy = a.y - b.y;
       dx -= box * std::round(dx / box);
       dy -= box * std::round(dy / box);
-      const double dz = s.z[i] - s.z[j], reach = s.radius[i] + s.radius[j];
+      const double dz = a.z - b.z, reach = a.radius + b.radius;
       if (dx * dx + dy * dy + dz * dz < reach * reach) found.insert({int(i), int(j)});
     }
   return found;
