@@ -31,6 +31,7 @@ options:
   --check                    validate the scene, print the derived numbers, write nothing
   --quiet                    no progress line (it is shown only on a terminal anyway)
   --build-info               print this executable's identity as JSON
+  --print-schema             print the scene schema as a Markdown table (docs/scene.md)
   -h, --help                 this text
 exit status: 0 success, 1 run failure, 2 bad usage or bad scene
 )";
@@ -47,24 +48,33 @@ int usage_error(const std::string& message) {
   return 2;
 }
 
+// A whole non-negative integer, or -1.
+long parse_count(const char* text) {
+  char* end = nullptr;
+  const long value = std::strtol(text, &end, 10);
+  return (end == text || *end || value < 0) ? -1 : value;
+}
+
 // Parses argv; returns -1 to go on, else the exit code.
 int parse(int argc, char** argv, Args& a) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)name;
-      return argv[++i];
-    };
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (arg == "-h" || arg == "--help") return std::fputs(kHelp, stdout), 0;
     if (arg == "--build-info") return std::puts(build_info_json("rodbead simulate", {"core"}).c_str()), 0;
+    if (arg == "--print-schema") return std::fputs(scene_schema_markdown().c_str(), stdout), 0;
     if (arg == "-o" || arg == "--output" || arg == "--set" || arg == "--checkpoint-every" ||
         arg == "--stop-after") {
-      const char* v = value(arg.c_str());
+      const char* v = value();
       if (!v) return usage_error(arg + " needs a value");
+      const long count = parse_count(v);
+      const bool counted = arg == "--checkpoint-every" || arg == "--stop-after";
+      if (counted && count < (arg == "--checkpoint-every" ? 1 : 0))
+        return usage_error(arg + " needs a whole number" +
+                           (arg == "--checkpoint-every" ? " >= 1" : " >= 0") + ", got '" + v + "'");
       if (arg == "--set") a.overrides.push_back(v);
-      else if (arg == "--checkpoint-every") a.run.checkpoint_every = std::max(1L, std::atol(v));
-      else if (arg == "--stop-after") a.run.stop_after = std::atol(v);
+      else if (arg == "--checkpoint-every") a.run.checkpoint_every = count;
+      else if (arg == "--stop-after") a.run.stop_after = count;
       else a.output = v;
     } else if (arg == "--resume") a.run.resume = true;
     else if (arg == "--check") a.check = true;

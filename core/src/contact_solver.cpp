@@ -170,8 +170,12 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
                  double wall_v, bool restitution) {
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
-    for (std::size_t k = begin; k < end; ++k)
+    // Symmetric Gauss-Seidel: alternate the direction of the sweep, so that the order in which
+    // simultaneous contacts are visited biases neither end of a body.
+    for (std::size_t i = 0; i < end - begin; ++i) {
+      const std::size_t k = sweep % 2 ? begin + i : end - 1 - i;
       change = std::max(change, solve_contact(ws, ws.constraints[ws.island_order[k]], wall_v, restitution));
+    }
     if (change <= m.velocity_tolerance) return sweep;
   }
   return m.max_sweeps;

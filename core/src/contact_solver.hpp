@@ -54,10 +54,21 @@ struct SolveReport {
 SolveReport solve_contacts(const Model& model, State& state, const std::vector<Contact>& contacts,
                            double wall_velocity, SolverWorkspace& ws);
 
-// Removes residual overlap by moving bodies along contact normals (Gauss-Seidel over contacts,
-// `sweeps` times). Velocities are untouched, so no kinetic energy is added. Returns the largest
-// remaining overlap divided by the smaller diameter of the pair.
+// Scratch of the overlap projection: per-body corrections of one Jacobi sweep.
+struct ProjectionWorkspace {
+  struct Correction {
+    Vec3 translation = Vec3::Zero(), rotation = Vec3::Zero();
+    int contacts = 0;
+  };
+  std::vector<int> local_index;  // global body id -> slot, -1 when absent
+  std::vector<int> bodies;
+  std::vector<Correction> correction;
+};
+
+// Removes residual overlap by moving bodies along contact normals (`sweeps` Jacobi sweeps,
+// overlap_projection.cpp). Velocities are untouched, so no kinetic energy is added. Returns the
+// largest remaining overlap divided by the smaller diameter of the pair.
 double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
-                        double base_z, double lid_z, int sweeps);
+                        double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws);
 
 }  // namespace rodbead

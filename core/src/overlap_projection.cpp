@@ -1,10 +1,16 @@
-// Overlap projection (Box2D's nonlinear Gauss-Seidel position pass, without its velocity bias):
-// after the velocities are resolved, any remaining overlap is removed by moving the bodies along
-// the contact normal, shared in proportion to their generalised inverse mass
+// Overlap projection (Box2D's nonlinear position pass, without its velocity bias): after the
+// velocities are resolved, any remaining overlap is removed by moving the bodies along the
+// contact normal, shared in proportion to their generalised inverse mass
 //     w = m_a^-1 + (r_a x n).I_a^-1 (r_a x n) + (same for b),
 // with the correction d = -gap / w applied as a translation m^-1 d n and a rotation
 // I^-1 (r x n) d of each body. Only positions move, so kinetic energy is unchanged; the
 // potential energy gained is m g times the overlap removed, of order g dt^2 per step.
+// The sweeps are Jacobi, not Gauss-Seidel: every contact's correction is computed from the same
+// configuration and each body moves by the mean of its contacts' corrections. A sequential pass
+// over a rod's simultaneous plate contacts tilts it towards the end visited first, and that tilt,
+// repeated every step, made a fore-aft symmetric rod creep along its axis (0.1 mm/s). Taking
+// the mean under-corrects a body with several independent overlaps, so sweeps continue until
+// every overlap is below 1e-10 mm or the cap (solver.position_sweeps) is reached.
 #include <algorithm>
 #include <cmath>
 
@@ -55,14 +61,6 @@ Geometry current_geometry(const Model& m, const State& s, const Contact& c, doub
   return {gap, n, ca - n * (ra + 0.5 * gap)};
 }
 
-void move_body(const Model& m, State& s, int body, const Vec3& r, const Vec3& push) {
-  body_position(m, s, body) += push / body_mass(m, body);
-  if (!is_rod(m, body)) return;  // a sphere's orientation does not enter its geometry
-  const Vec3 turn = rod_inverse_inertia(m, s.rods.axis[body]) * r.cross(push);
-  Vec3& axis = s.rods.axis[body];
-  axis = (axis + turn.cross(axis)).normalized();
-}
-
 double generalised_inverse_mass(const Model& m, const State& s, int body, const Vec3& r,
                                 const Vec3& n) {
   const Vec3 rn = r.cross(n);
@@ -77,14 +75,49 @@ double smaller_diameter(const Model& m, const Contact& c) {
   return 2 * std::min(ra, sphere_radius(m, c.body_b, c.sphere_b));
 }
 
+int slot(ProjectionWorkspace& ws, int body) {
+  if (ws.local_index[body] < 0) {
+    ws.local_index[body] = int(ws.bodies.size());
+    ws.bodies.push_back(body);
+    ws.correction.push_back({});
+  }
+  return ws.local_index[body];
+}
+
+void accumulate(const Model& m, const State& s, ProjectionWorkspace& ws, int body, const Vec3& r,
+                const Vec3& push) {
+  ProjectionWorkspace::Correction& c = ws.correction[slot(ws, body)];
+  c.translation += push / body_mass(m, body);
+  if (is_rod(m, body)) c.rotation += rod_inverse_inertia(m, s.rods.axis[body]) * r.cross(push);
+  c.contacts += 1;
+}
+
+void apply_corrections(const Model& m, State& s, ProjectionWorkspace& ws) {
+  for (std::size_t i = 0; i < ws.bodies.size(); ++i) {
+    ProjectionWorkspace::Correction& c = ws.correction[i];
+    if (c.contacts == 0) continue;
+    const int body = ws.bodies[i];
+    body_position(m, s, body) += c.translation / c.contacts;
+    if (is_rod(m, body)) {
+      Vec3& axis = s.rods.axis[body];
+      axis = (axis + (c.rotation / c.contacts).cross(axis)).normalized();
+    }
+    c = {};
+  }
+}
+
 }  // namespace
 
 double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
-                        double base_z, double lid_z, int sweeps) {
+                        double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws) {
+  ws.local_index.resize(m.rod_count + m.bead_count, -1);
+  constexpr double kResolved = 1e-10;  // mm: overlap below this counts as removed
   for (int sweep = 0; sweep < sweeps; ++sweep) {
-    for (const auto& c : contacts) {
+    bool overlapping = false;
+    for (const Contact& c : contacts) {
       const Geometry g = current_geometry(m, s, c, base_z, lid_z);
-      if (g.gap >= 0) continue;
+      if (g.gap >= -kResolved) continue;
+      overlapping = true;
       const Vec3 ra = g.point - body_position(m, s, c.body_a);
       double w = generalised_inverse_mass(m, s, c.body_a, ra, g.n);
       Vec3 rb = Vec3::Zero();
@@ -93,10 +126,15 @@ double project_overlaps(const Model& m, State& s, const std::vector<Contact>& co
         w += generalised_inverse_mass(m, s, c.body_b, rb, g.n);
       }
       const Vec3 push = (-g.gap / w) * g.n;
-      move_body(m, s, c.body_a, ra, push);
-      if (c.body_b >= 0) move_body(m, s, c.body_b, rb, -push);
+      accumulate(m, s, ws, c.body_a, ra, push);
+      if (c.body_b >= 0) accumulate(m, s, ws, c.body_b, rb, -push);
     }
+    if (!overlapping) break;
+    apply_corrections(m, s, ws);
   }
+  for (int body : ws.bodies) ws.local_index[body] = -1;
+  ws.bodies.clear();
+  ws.correction.clear();
   double worst = 0;
   for (const auto& c : contacts)
     worst = std::max(worst, -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c));

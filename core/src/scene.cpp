@@ -38,7 +38,7 @@ const std::vector<Key>& schema() {
        "Phi_r = N_r A_rod / area, A_rod the rod's projected area"},
       {"/beads/count", Kind::integer, nullptr, 0, 1e8, false, {}, "1",
        "number of beads (give count or area_fraction)"},
-      {"/beads/area_fraction", Kind::number, 0.60, 0, 0.9069, false, {}, "1",
+      {"/beads/area_fraction", Kind::number, 0.60, 0, 0.85, false, {}, "1",
        "Phi_b = N_b pi r_b^2 / area"},
       {"/rod/length", Kind::number, 4.5, 0.1, 100, false, {}, "mm", "tail end to head end"},
       {"/rod/sphere_counts", Kind::integers, json::array({7, 3, 3}), 1, 1000, false, {}, "1",
@@ -83,8 +83,8 @@ const std::vector<Key>& schema() {
        "time between frames; a multiple of dt"},
       {"/solver/max_sweeps", Kind::integer, 50, 1, 1e5, false, {}, "1",
        "cap on Gauss-Seidel sweeps per phase per step"},
-      {"/solver/position_sweeps", Kind::integer, 4, 0, 1000, false, {}, "1",
-       "overlap-projection sweeps per step"},
+      {"/solver/position_sweeps", Kind::integer, 20, 0, 1000, false, {}, "1",
+       "cap on overlap-projection sweeps per step"},
       {"/solver/velocity_tolerance", Kind::number, 1e-6, 0, 10, true, {}, "mm/s",
        "a contact approaching slower than this counts as resolved"},
       {"/solver/restitution_threshold", Kind::number, nullptr, 0, 50, false, {}, "mm/s",
@@ -272,10 +272,15 @@ void set_species(Model& m, const json& scene, const std::string& source) {
   const double bead_area = std::numbers::pi * m.bead_radius * m.bead_radius;
   m.bead_count = species_count(scene, "beads", bead_area, domain);
   const double covered = m.rod_count * m.rod.projected_area + m.bead_count * bead_area;
-  if (covered > 0.85 * domain)
-    fail(source, scene.at("rods").contains("count") ? "/rods/count" : "/rods/area_fraction",
+  if (covered > 0.85 * domain) {
+    // Name the species that covers more: that is the key to lower.
+    const bool beads = m.bead_count * bead_area > m.rod_count * m.rod.projected_area;
+    const char* species = beads ? "beads" : "rods";
+    const bool by_count = scene.at(species).contains("count");
+    fail(source, std::string("/") + species + (by_count ? "/count" : "/area_fraction"),
          "rods and beads cover " + std::to_string(covered / domain) +
              " of the area; at most 0.85 fit between the plates");
+  }
   const double largest = 2 * m.max_sphere_radius();
   if (m.gap <= largest)
     fail(source, "/plates/gap",

@@ -28,6 +28,7 @@ struct Workspace {
   NeighbourList neighbours;
   std::vector<Contact> contacts;
   SolverWorkspace solver;
+  ProjectionWorkspace projection;
   NoiseScratch noise;
 };
 
@@ -104,7 +105,7 @@ void Simulator::step() {
     double overlap;
     {
       StageTimer t(times_.projection);
-      overlap = project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps);
+      overlap = project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps, ws.projection);
     }
     Diagnostics& d = s.diagnostics;
     d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);

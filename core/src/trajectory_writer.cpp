@@ -47,11 +47,12 @@ void link(hid_t file, const std::string& target, const std::string& where) {
 
 // position/{step,time,value}; the other elements' step and time are hard links to these.
 void create_species(hid_t file, const std::string& group, std::size_t n, bool rods,
-                    SpeciesSeries& s) {
+                    bool periodic, SpeciesSeries& s) {
   Handle g = h5::create_group(file, group);
   Handle box = h5::create_group(g, "box");
   h5::write_attribute(box, "dimension", std::int64_t(3));
-  h5::write_attribute(box, "boundary", std::vector<std::string>{"periodic", "periodic", "none"});
+  const std::string side = periodic ? "periodic" : "none";  // none inside a lateral wall
+  h5::write_attribute(box, "boundary", std::vector<std::string>{side, side, "none"});
   h5::create_group(g, "position");
   s.step = Series::create<std::int64_t>(file, group + "/position/step", {}, "", kCompression);
   s.time = Series::create<double>(file, group + "/position/time", {}, "s", kCompression);
@@ -257,11 +258,11 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Model& m)
   write_header(f, m);
   Handle particles = h5::create_group(f, "particles");
   if (impl_->has_rods) {
-    create_species(f, "particles/rods", m.rod_count, true, impl_->rods);
+    create_species(f, "particles/rods", m.rod_count, true, m.periodic(), impl_->rods);
     write_static_species(f, "particles/rods", 0, m.rod_count, 0, m.rod.mass, 0);
   }
   if (impl_->has_beads) {
-    create_species(f, "particles/beads", m.bead_count, false, impl_->beads);
+    create_species(f, "particles/beads", m.bead_count, false, m.periodic(), impl_->beads);
     write_static_species(f, "particles/beads", std::int64_t(m.rod_count), m.bead_count, 1,
                          m.bead_mass, m.bead_radius);
   }

@@ -189,12 +189,13 @@ TEST(SceneValidation, GapNotLargerThanLargestSphere) {
 }
 
 TEST(SceneValidation, AreaFractionsAboveWhatFits) {
-  // 0.30 + 0.60 = 0.90 > 0.85: each fraction is within its own range, their sum is not.
+  // 0.30 + 0.60 = 0.90 > 0.85: each fraction is within its own range, their sum is not. The
+  // message names the species that covers more (the beads here), the key most worth lowering.
   json scene = {{"box", {{"L", 4}}},
                 {"rods", {{"area_fraction", 0.30}}},
                 {"beads", {{"area_fraction", 0.60}}},
                 {"time", {{"duration", 0.002}, {"output_interval", 0.001}}}};
-  expect_rejected(scene, "/rods/area_fraction", {"0.85"});
+  expect_rejected(scene, "/beads/area_fraction", {"0.85"});
   scene["rods"]["area_fraction"] = 0.20;  // 0.80 fits
   EXPECT_NO_THROW(build_model(scene, kSource));
 }

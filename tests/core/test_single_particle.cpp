@@ -1,0 +1,80 @@
+// The mechanism of the paper must emerge, not be imposed: a lone rod on the vibrating plates
+// moves, on average, towards its narrow end (Kumar et al. 2014 measured 3.6 +- 2.5 mm/s); a rod
+// of equal spheres does not move at all (no polarity, no drive); a lone bead does not drift.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "rodbead/simulator.hpp"
+#include "scene_builders.hpp"
+
+using namespace rodbead;
+using rodbead::testing::model_with;
+
+namespace {
+
+struct RodRun {
+  double speed_along_axis;  // mm/s, time average of v_xy . n_xy (positive: head first)
+  double net_speed;         // mm/s, |net displacement| / time
+};
+
+RodRun run_rod(const nlohmann::json& patch, double seconds, std::uint64_t seed) {
+  nlohmann::json scene = {{"rods", {{"count", 1}}}, {"box", {{"L", 4}}}, {"seed", seed}};
+  if (!patch.is_null()) scene.merge_patch(patch);
+  const Model m = model_with(scene);
+  Simulator sim(m);
+  const Vec3 start = sim.state().rods.position[0];
+  const std::int64_t steps = std::int64_t(seconds / m.dt);
+  double along = 0;
+  for (std::int64_t i = 0; i < steps; ++i) {
+    sim.step();
+    const Vec3& v = sim.state().rods.velocity[0];
+    const Vec3& a = sim.state().rods.axis[0];
+    along += (v.x() * a.x() + v.y() * a.y()) / std::hypot(a.x(), a.y());
+  }
+  sim.check_health();
+  const Vec3 d = sim.state().rods.position[0] - start;
+  return {along / double(steps), std::hypot(d.x(), d.y()) / seconds};
+}
+
+}  // namespace
+
+TEST(SingleParticle, RodMovesTowardsItsHead) {
+  // Eight independent rods (seeds 1-8: random headings), 2 s each. A minority of starts can fall
+  // into a tail-first rocking state at e = 0.1, so the test asks for the mean over starts, not
+  // for every start. Measured (dt = 5 us): see docs/physics.md.
+  std::vector<double> speeds;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    speeds.push_back(run_rod({}, 2.0, seed).speed_along_axis);
+    std::printf("seed %llu: mean speed along the axis %.3f mm/s\n", (unsigned long long)seed,
+                speeds.back());
+  }
+  double mean = 0, var = 0;
+  for (double v : speeds) mean += v / speeds.size();
+  for (double v : speeds) var += (v - mean) * (v - mean) / (speeds.size() - 1);
+  const double error = std::sqrt(var / speeds.size());
+  std::printf("mean %.3f +- %.3f mm/s\n", mean, error);
+  EXPECT_GT(mean, 3 * error);  // head first, at three standard errors
+  EXPECT_GT(mean, 0.5);        // and a real speed, not a creep (mm/s)
+}
+
+TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
+  // Thirteen equal spheres: fore-aft symmetric, so no mean drive along the axis. Round-off and
+  // the noise break the symmetry of a horizontal start, and such a rod can rock and creep either
+  // way; over eight starts the mean along-axis speed must vanish within its error, and every
+  // start must be slow next to the polar rod (measured: |v| < 0.3 mm/s against 12 mm/s).
+  std::vector<double> speeds;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
+    speeds.push_back(
+        run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}}}, 1.0, seed)
+            .speed_along_axis);
+  double mean = 0, var = 0;
+  for (double v : speeds) mean += v / speeds.size();
+  for (double v : speeds) var += (v - mean) * (v - mean) / (speeds.size() - 1);
+  const double error = std::sqrt(var / speeds.size());
+  std::printf("symmetric rod: mean along-axis speed %.3f +- %.3f mm/s\n", mean, error);
+  EXPECT_LT(std::abs(mean), 3 * error + 0.02);
+  for (double v : speeds) EXPECT_LT(std::abs(v), 1.0);
+}
