@@ -2,6 +2,7 @@
 // sphere-steps per second per core and wall seconds per simulated second (docs/BENCHMARKS.md).
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -17,11 +18,12 @@ namespace {
 
 constexpr const char* kHelp = R"(usage: rodbead bench [--scene NAME] [--steps N] [--warmup N] [--set key=value]...
 
-Runs the reference scenes single-threaded and prints one JSON line per scene:
+Runs the reference scenes single-threaded and prints one JSON line per scene (rates per core
+use the process's CPU time; wall_s_per_sim_s is also given):
   flock_L14       the paper's homogeneous flock state at L = 14 (Phi_r = 0.11, Phi_b = 0.60)
   beads_only_L14  beads only at Phi_b = 0.60, L = 14
   flock_L28       as flock_L14 at L = 28
-Each scene is stepped --warmup steps (default 4000, to leave the initial lattice), then timed for
+Each scene is stepped --warmup steps (default 20000 = 0.1 s, to leave the initial lattice), then timed for
 --steps steps (default 20000). --set overrides a scene key for every scene (e.g. time.dt=1e-5).
 )";
 
@@ -58,9 +60,12 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
   for (long i = 0; i < warmup; ++i) sim.step();
   const WorkCounters before = sim.state().work;
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   for (long i = 0; i < steps; ++i) sim.step();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // CPU time of this (single-threaded) process: the per-core rate, robust to a loaded machine.
+  const double cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   sim.check_health();
   const Model& m = sim.model();
   const double spheres = double(m.rod_count * m.rod.radius.size() + m.bead_count);
@@ -72,10 +77,13 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
           {"dt", m.dt},
           {"steps", steps},
           {"wall_s", wall},
-          {"sphere_steps_per_s_per_core", spheres * steps / wall},
+          {"cpu_s", cpu},
+          {"sphere_steps_per_s_per_core", spheres * steps / cpu},
           {"wall_s_per_sim_s", wall / (steps * m.dt)},
+          {"cpu_s_per_sim_s", cpu / (steps * m.dt)},
           {"pairs_per_step", double(after.pair_checks - before.pair_checks) / steps},
           {"neighbour_rebuilds", after.neighbour_rebuilds - before.neighbour_rebuilds},
+          {"full_pair_passes", after.full_pair_passes - before.full_pair_passes},
           {"stage_fraction", stage_fractions(sim.times())},
           {"build", nlohmann::json::parse(build_info_json("rodbead bench", {"core"}))["identity"]}};
 }
@@ -84,7 +92,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
 
 int bench_main(int argc, char** argv) {
   std::string only;
-  long steps = 20000, warmup = 4000;
+  long steps = 20000, warmup = 20000;
   std::vector<std::string> overrides;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

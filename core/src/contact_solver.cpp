@@ -168,6 +168,15 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, b
 // changes a contact velocity by more than the tolerance, or the cap; returns the sweeps used.
 int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::size_t end,
                  double wall_v, bool restitution) {
+  // One bead on one wall: normal and tangent decouple (K is diagonal in n, t for a sphere on a
+  // plane), so a single update is the exact solution and no confirming sweep is needed.
+  if (end - begin == 1) {
+    ContactConstraint& c = ws.constraints[ws.island_order[begin]];
+    if (c.b < 0 && !is_rod(m, ws.bodies[c.a].body)) {
+      solve_contact(ws, c, wall_v, restitution);
+      return 1;
+    }
+  }
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
     // Symmetric Gauss-Seidel: alternate the direction of the sweep, so that the order in which

@@ -65,9 +65,9 @@ struct ProjectionWorkspace {
   std::vector<Correction> correction;
 };
 
-// Removes residual overlap by moving bodies along contact normals (`sweeps` Jacobi sweeps,
-// overlap_projection.cpp). Velocities are untouched, so no kinetic energy is added. Returns the
-// largest remaining overlap divided by the smaller diameter of the pair.
+// Removes residual overlap by moving bodies along contact normals (Jacobi, then Gauss-Seidel
+// sweeps: overlap_projection.cpp). Velocities are untouched, so no kinetic energy is added.
+// Returns the largest remaining overlap divided by the smaller diameter of the pair.
 double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
                         double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws);
 

@@ -33,17 +33,20 @@ std::uint64_t sphere_pairs(const Model& m, const Spheres& s, NeighbourList& list
   });
 }
 
-void plate(const Model& m, const Spheres& s, double height, bool is_lid,
-           std::vector<Contact>& out) {
-  const double sign = is_lid ? -1.0 : 1.0;  // the normal points into the gap
+// Base and (if present) lid in one pass over the spheres: the gap tests are two subtractions and
+// nearly always fail, so one loop costs little more than the base alone.
+void plates(const Model& m, const Spheres& s, double base_z, double lid_z,
+            std::vector<Contact>& out) {
+  const bool lid = m.lid;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const SphereCentre& c = s.centre[i];
-    const double gap = sign * (c.z - height) - c.radius;
-    if (gap >= 0) continue;
-    const Vec3 normal(0, 0, sign);
-    const Vec3 point(c.x, c.y, height);
-    out.push_back({is_lid ? ContactKind::lid : ContactKind::base, std::int32_t(i), -1, s.body[i],
-                   -1, normal, point, gap, plate_material(m, s, i), Vec3::Zero()});
+    const double below = c.z - c.radius - base_z, above = lid_z - c.z - c.radius;
+    if (below < 0)
+      out.push_back({ContactKind::base, std::int32_t(i), -1, s.body[i], -1, Vec3::UnitZ(),
+                     Vec3(c.x, c.y, base_z), below, plate_material(m, s, i), Vec3::Zero()});
+    if (lid && above < 0)
+      out.push_back({ContactKind::lid, std::int32_t(i), -1, s.body[i], -1, -Vec3::UnitZ(),
+                     Vec3(c.x, c.y, lid_z), above, plate_material(m, s, i), Vec3::Zero()});
   }
 }
 
@@ -79,14 +82,11 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   contacts.clear();
   counts.pair_checks += sphere_pairs(m, s, list, contacts);
   // Pairs come in schedule order, which depends on history: sort them. The wall passes below
-  // append in sphere order, already sorted.
+  // append in sphere order (base and lid interleaved per sphere), which is deterministic too.
   std::sort(contacts.begin(), contacts.end(), pair_order);
-  plate(m, s, base_z, false, contacts);
+  plates(m, s, base_z, lid_z, contacts);
   counts.plate_checks += s.size();
-  if (m.lid) {
-    plate(m, s, lid_z, true, contacts);
-    counts.lid_checks += s.size();
-  }
+  if (m.lid) counts.lid_checks += s.size();
   if (!m.periodic()) {
     lateral_wall(m, s, contacts);
     counts.boundary_checks += s.size();

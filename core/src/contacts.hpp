@@ -1,8 +1,9 @@
 #pragma once
 // Narrow phase: the list of active contacts of one step. A contact is a pair of touching or
 // overlapping spheres of different bodies, or a sphere touching the base, the lid or the lateral
-// wall. Contacts are sorted by (kind, first sphere, second sphere) so that the Gauss-Seidel solver
-// visits them in an order that depends only on the configuration, never on how they were found.
+// wall. Contacts are listed in an order that depends only on the configuration (sphere pairs
+// sorted by their sphere ids, then plate and wall contacts in sphere order), never on how they
+// were found, so that the Gauss-Seidel solver's result is reproducible.
 #include <cstdint>
 #include <vector>
 

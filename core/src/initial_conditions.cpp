@@ -2,8 +2,9 @@
 //   rods: random sequential placement of horizontal rods (random in-plane heading, or all along +x
 //         for `aligned`), rejecting any overlap of their spheres' shadows, tail spheres on the base;
 //   beads: a random subset of the sites of a triangular lattice (commensurate with the periodic
-//         box) that do not touch a rod, at random heights in the lower half of the gap. Random
-//         sequential placement jams near an area fraction of 0.55, below the paper's 0.6-0.8.
+//         box, as wide as leaves ~10 % spare sites) that do not touch a rod, at random heights in
+//         the lower half of the gap. Random sequential placement jams near an area fraction of
+//         0.55, below the paper's 0.6-0.8.
 // Random numbers: Philox keyed by (seed, particle id, attempt), as for the dynamics.
 #include <algorithm>
 #include <cmath>
@@ -127,8 +128,8 @@ void place_rods(const Model& m, State& s) {
   }
 }
 
-std::vector<Vec3> lattice_sites(const Model& m, const State& s) {
-  const double r = m.bead_radius, spacing = 2 * r + kMargin;
+std::vector<Vec3> lattice_sites(const Model& m, const State& s, double spacing) {
+  const double r = m.bead_radius;
   const int columns = std::max(1, int(std::floor(m.box_length / spacing)));
   int rows = std::max(1, int(std::floor(m.box_length / (spacing * std::sqrt(3.0) / 2))));
   if (m.periodic() && rows % 2) --rows;  // an even row count keeps the lattice periodic
@@ -152,7 +153,17 @@ std::vector<Vec3> lattice_sites(const Model& m, const State& s) {
 void place_beads(const Model& m, State& s) {
   s.beads.resize(m.bead_count);
   if (!m.bead_count) return;
-  std::vector<Vec3> sites = lattice_sites(m, s);
+  // The widest triangular lattice that still leaves about 10 % spare free sites: beads start as
+  // far apart as the area fraction allows, not in touching rows.
+  const double densest = 2 * m.bead_radius + kMargin;
+  const double area = m.periodic() ? m.box_length * m.box_length
+                                   : std::numbers::pi * m.boundary_outer_radius * m.boundary_outer_radius;
+  double spacing = std::max(densest, std::sqrt(area * 2 / std::sqrt(3.0) / (1.1 * m.bead_count)));
+  std::vector<Vec3> sites = lattice_sites(m, s, spacing);
+  while (sites.size() < std::size_t(1.05 * double(m.bead_count)) && spacing > densest) {
+    spacing = std::max(densest, 0.98 * spacing);
+    sites = lattice_sites(m, s, spacing);
+  }
   if (sites.size() < m.bead_count)
     throw std::runtime_error("cannot place " + std::to_string(m.bead_count) + " beads: only " +
                              std::to_string(sites.size()) +

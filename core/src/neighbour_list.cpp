@@ -97,6 +97,7 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
   list.periodic = model.periodic();
   list.built = false;
   list.wheel.assign(kWheelSlots, {});
+  list.typical_move = std::max(3 * model.amplitude * model.omega(), 1.0) * model.dt;
 }
 
 bool refresh_neighbour_list(Spheres& s, NeighbourList& list) {
@@ -108,6 +109,8 @@ bool refresh_neighbour_list(Spheres& s, NeighbourList& list) {
   collect_pairs(s, grid, list);
   s.anchor = s.centre;
   s.max_anchor_move = 0;
+  s.anchor_bound = 0;
+  s.anchor_check = 0.5 * list.skin;
   list.built = true;
   list.step = 0;  // the next pair pass tests every pair and schedules them afresh
   return true;

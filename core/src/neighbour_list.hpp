@@ -40,6 +40,8 @@ struct NeighbourList {
   std::int64_t step = 0;          // steps since the build
   double move_bound = 0;          // D: the largest per-step move the schedule assumes (mm)
   double inverse_closing_per_step = 0;  // 1 / 2D
+  double typical_move = 0;        // floor of D (mm per step)
+  std::uint64_t full_passes = 0;  // steps in which every pair was tested
 
   std::size_t size() const { return pairs.size(); }
 };

@@ -25,7 +25,11 @@ std::uint64_t for_touching_pairs(const Spheres& s, NeighbourList& list, F touchi
   const bool reschedule_all = s.max_step_move > list.move_bound || list.step == 0;
   list.due.clear();
   if (reschedule_all) {
-    list.move_bound = std::max(2 * s.max_step_move, 1e-6);
+    // Margin: four times the fastest move now, and no less than the typical fastest move of
+    // this system (list.typical_move: three times the plate's peak speed, per step), so that
+    // ordinary fluctuations of the fastest sphere do not force a full pass.
+    list.move_bound = std::max(4 * s.max_step_move, list.typical_move);
+    ++list.full_passes;
     list.inverse_closing_per_step = 1 / (2 * list.move_bound);
     for (auto& slot : list.wheel) slot.clear();
     list.due.resize(list.pairs.size());

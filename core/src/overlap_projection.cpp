@@ -5,12 +5,14 @@
 // with the correction d = -gap / w applied as a translation m^-1 d n and a rotation
 // I^-1 (r x n) d of each body. Only positions move, so kinetic energy is unchanged; the
 // potential energy gained is m g times the overlap removed, of order g dt^2 per step.
-// The sweeps are Jacobi, not Gauss-Seidel: every contact's correction is computed from the same
-// configuration and each body moves by the mean of its contacts' corrections. A sequential pass
-// over a rod's simultaneous plate contacts tilts it towards the end visited first, and that tilt,
-// repeated every step, made a fore-aft symmetric rod creep along its axis (0.1 mm/s). Taking
-// the mean under-corrects a body with several independent overlaps, so sweeps continue until
-// every overlap is below 1e-10 mm or the cap (solver.position_sweeps) is reached.
+// Sweeps run until every overlap is below 1e-10 mm or the cap (solver.position_sweeps): first
+// Jacobi sweeps (every correction from the same configuration, each body moved by the mean of
+// its own), for up to half the cap, then Gauss-Seidel sweeps of alternating direction. Why both:
+// a sequential pass over a rod's simultaneous plate contacts tilts it towards the end visited
+// first, and that tilt, repeated every step, made a fore-aft symmetric rod creep along its axis
+// at 0.1-0.2 mm/s; Jacobi sweeps are free of order, but the mean under-corrects a body with
+// several independent overlaps (a rod against a wall and a bead). The Gauss-Seidel sweeps then
+// finish what is left, which is small, so their bias is too.
 #include <algorithm>
 #include <cmath>
 
@@ -106,32 +108,77 @@ void apply_corrections(const Model& m, State& s, ProjectionWorkspace& ws) {
   }
 }
 
+void move_body(const Model& m, State& s, int body, const Vec3& r, const Vec3& push) {
+  body_position(m, s, body) += push / body_mass(m, body);
+  if (!is_rod(m, body)) return;  // a sphere's orientation does not enter its geometry
+  Vec3& axis = s.rods.axis[body];
+  axis = (axis + (rod_inverse_inertia(m, axis) * r.cross(push)).cross(axis)).normalized();
+}
+
+constexpr double kResolved = 1e-10;  // mm: overlap below this counts as removed
+
+// The correction that removes one contact's overlap, as a push on body a (and -push on b at rb).
+struct Push {
+  bool needed;
+  Vec3 ra, rb, push;
+};
+
+Push contact_push(const Model& m, const State& s, const Contact& c, double base_z, double lid_z) {
+  const Geometry g = current_geometry(m, s, c, base_z, lid_z);
+  if (g.gap >= -kResolved) return {false, {}, {}, {}};
+  State& mut = const_cast<State&>(s);
+  const Vec3 ra = g.point - body_position(m, mut, c.body_a);
+  double w = generalised_inverse_mass(m, s, c.body_a, ra, g.n);
+  Vec3 rb = Vec3::Zero();
+  if (c.body_b >= 0) {
+    rb = g.point - (body_position(m, mut, c.body_b) + c.shift_b);
+    w += generalised_inverse_mass(m, s, c.body_b, rb, g.n);
+  }
+  return {true, ra, rb, (-g.gap / w) * g.n};
+}
+
+// One Jacobi sweep: every correction from the same configuration, each body moved by the mean of
+// its own. Returns false if nothing overlapped.
+bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts, double base_z,
+                  double lid_z, ProjectionWorkspace& ws) {
+  bool moved = false;
+  for (const Contact& c : contacts) {
+    const Push p = contact_push(m, s, c, base_z, lid_z);
+    if (!p.needed) continue;
+    moved = true;
+    accumulate(m, s, ws, c.body_a, p.ra, p.push);
+    if (c.body_b >= 0) accumulate(m, s, ws, c.body_b, p.rb, -p.push);
+  }
+  apply_corrections(m, s, ws);
+  return moved;
+}
+
+// One Gauss-Seidel sweep in the given direction. Returns false if nothing overlapped.
+bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
+                        double base_z, double lid_z, bool forward) {
+  bool moved = false;
+  const std::size_t n = contacts.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Contact& c = contacts[forward ? i : n - 1 - i];
+    const Push p = contact_push(m, s, c, base_z, lid_z);
+    if (!p.needed) continue;
+    moved = true;
+    move_body(m, s, c.body_a, p.ra, p.push);
+    if (c.body_b >= 0) move_body(m, s, c.body_b, p.rb, -p.push);
+  }
+  return moved;
+}
+
 }  // namespace
 
 double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
                         double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws) {
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
-  constexpr double kResolved = 1e-10;  // mm: overlap below this counts as removed
-  for (int sweep = 0; sweep < sweeps; ++sweep) {
-    bool overlapping = false;
-    for (const Contact& c : contacts) {
-      const Geometry g = current_geometry(m, s, c, base_z, lid_z);
-      if (g.gap >= -kResolved) continue;
-      overlapping = true;
-      const Vec3 ra = g.point - body_position(m, s, c.body_a);
-      double w = generalised_inverse_mass(m, s, c.body_a, ra, g.n);
-      Vec3 rb = Vec3::Zero();
-      if (c.body_b >= 0) {
-        rb = g.point - (body_position(m, s, c.body_b) + c.shift_b);
-        w += generalised_inverse_mass(m, s, c.body_b, rb, g.n);
-      }
-      const Vec3 push = (-g.gap / w) * g.n;
-      accumulate(m, s, ws, c.body_a, ra, push);
-      if (c.body_b >= 0) accumulate(m, s, ws, c.body_b, rb, -push);
-    }
-    if (!overlapping) break;
-    apply_corrections(m, s, ws);
-  }
+  bool moved = true;
+  int sweep = 0;
+  for (; sweep < sweeps / 2 && moved; ++sweep) moved = jacobi_sweep(m, s, contacts, base_z, lid_z, ws);
+  for (; sweep < sweeps && moved; ++sweep)
+    moved = gauss_seidel_sweep(m, s, contacts, base_z, lid_z, sweep % 2 == 0);
   for (int body : ws.bodies) ws.local_index[body] = -1;
   ws.bodies.clear();
   ws.correction.clear();

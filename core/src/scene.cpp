@@ -89,7 +89,7 @@ const std::vector<Key>& schema() {
        "a contact approaching slower than this counts as resolved"},
       {"/solver/restitution_threshold", Kind::number, nullptr, 0, 50, false, {}, "mm/s",
        "impacts slower than this are perfectly inelastic (default: 2 (1+Gamma) g dt)"},
-      {"/solver/neighbour_skin", Kind::number, 0.1, 0, 10, true, {}, "mm",
+      {"/solver/neighbour_skin", Kind::number, 0.2, 0, 10, true, {}, "mm",
        "Verlet-list skin"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };

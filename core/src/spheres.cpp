@@ -29,12 +29,12 @@ namespace {
 
 // Moves sphere i to (x, y, z) and returns its squared step and anchor displacements.
 inline void move_to(Spheres& s, std::size_t i, double x, double y, double z, double& step2,
-                    double& anchor2) {
+                    double& anchor2, bool measure_anchor) {
   SphereCentre& c = s.centre[i];
   const double dx = x - c.x, dy = y - c.y, dz = z - c.z;
   step2 = std::max(step2, dx * dx + dy * dy + dz * dz);
   c.x = x, c.y = y, c.z = z;
-  if (s.anchor.empty()) return;
+  if (!measure_anchor || s.anchor.empty()) return;
   const SphereCentre& a = s.anchor[i];
   const double ax = x - a.x, ay = y - a.y, az = z - a.z;
   anchor2 = std::max(anchor2, ax * ax + ay * ay + az * az);
@@ -44,6 +44,9 @@ inline void move_to(Spheres& s, std::size_t i, double x, double y, double z, dou
 
 void update_spheres(const Model& model, const State& state, Spheres& spheres) {
   const std::size_t per_rod = spheres.per_rod;
+  // The exact distance from the anchor is needed only once the summed step moves could exceed
+  // half the skin; until then the sum bounds it and the per-sphere anchor test is skipped.
+  const bool measure_anchor = spheres.anchor.empty() || spheres.anchor_bound > spheres.anchor_check;
   double step2 = 0, anchor2 = spheres.anchor.empty() ? INFINITY : 0;
   for (std::size_t r = 0; r < state.rods.size(); ++r) {
     const Vec3& c = state.rods.position[r];
@@ -51,16 +54,18 @@ void update_spheres(const Model& model, const State& state, Spheres& spheres) {
     for (std::size_t k = 0; k < per_rod; ++k) {
       const double s = model.rod.offset[k];
       move_to(spheres, r * per_rod + k, c.x() + s * a.x(), c.y() + s * a.y(), c.z() + s * a.z(),
-              step2, anchor2);
+              step2, anchor2, measure_anchor);
     }
   }
   const std::size_t offset = spheres.rod_spheres;
   for (std::size_t b = 0; b < state.beads.size(); ++b) {
     const Vec3& p = state.beads.position[b];
-    move_to(spheres, offset + b, p.x(), p.y(), p.z(), step2, anchor2);
+    move_to(spheres, offset + b, p.x(), p.y(), p.z(), step2, anchor2, measure_anchor);
   }
   spheres.max_step_move = std::sqrt(step2);
-  spheres.max_anchor_move = std::sqrt(anchor2);
+  spheres.anchor_bound += spheres.max_step_move;
+  spheres.max_anchor_move = measure_anchor ? std::sqrt(anchor2) : 0.0;
+  if (measure_anchor) spheres.anchor_bound = spheres.max_anchor_move;  // tighten to the exact value
 }
 
 }  // namespace rodbead

@@ -25,6 +25,8 @@ struct Spheres {
   // Set by update_spheres: the largest move of any sphere in the last step, and since `anchor`.
   double max_step_move = 0, max_anchor_move = 0;
   std::vector<SphereCentre> anchor;  // centres at the last neighbour-list build
+  double anchor_bound = 0;  // upper bound on every sphere's distance from its anchor
+  double anchor_check = 0;  // measure exactly once anchor_bound exceeds this (half the skin)
 
   std::size_t size() const { return centre.size(); }
   bool is_rod_sphere(std::size_t s) const { return s < rod_spheres; }

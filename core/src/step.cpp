@@ -89,6 +89,7 @@ void Simulator::step() {
     find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, ws.contacts, counts);
   }
   s.work.pair_checks += counts.pair_checks;
+  s.work.full_pair_passes = ws.neighbours.full_passes;
   s.work.plate_checks += counts.plate_checks;
   s.work.lid_checks += counts.lid_checks;
   s.work.boundary_checks += counts.boundary_checks;
