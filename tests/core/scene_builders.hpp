@@ -15,6 +15,9 @@ inline Model model_with(const nlohmann::json& patch) {
   nlohmann::json scene = {{"rods", {{"count", 0}}}, {"beads", {{"count", 0}}},
                           {"time", {{"duration", 0.01}, {"output_interval", 0.01}}}};
   scene.merge_patch(patch);
+  for (const char* species : {"rods", "beads"})  // a patched area fraction replaces the count
+    if (patch.contains(species) && patch[species].contains("area_fraction"))
+      scene[species].erase("count");
   return build_model(scene, "test scene");
 }
 
