@@ -23,11 +23,12 @@ std::string sha256_hex(const std::string& text) {
 
 std::string_view component_hash(std::string_view component) {
   for (const auto& entry : build_info::component_hashes)
-    if (entry.component == component) return entry.sha256;
+    if (entry.component == component)
+      return entry.sha256;
   return "missing";
 }
 
-}  // namespace
+} // namespace
 
 std::string build_info_json(std::string_view executable,
                             std::initializer_list<std::string_view> components) {
@@ -52,4 +53,4 @@ std::string build_info_json(std::string_view executable,
   return info.dump();
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -15,4 +15,4 @@ namespace rodbead {
 std::string build_info_json(std::string_view executable,
                             std::initializer_list<std::string_view> components);
 
-}  // namespace rodbead
+} // namespace rodbead

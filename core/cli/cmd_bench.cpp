@@ -16,7 +16,8 @@
 namespace rodbead::cli {
 namespace {
 
-constexpr const char* kHelp = R"(usage: rodbead bench [--scene NAME] [--steps N] [--warmup N] [--set key=value]...
+constexpr const char* kHelp =
+    R"(usage: rodbead bench [--scene NAME] [--steps N] [--warmup N] [--set key=value]...
 
 Runs the reference scenes single-threaded and prints one JSON line per scene (rates per core
 use the process's CPU time; wall_s_per_sim_s is also given):
@@ -35,20 +36,25 @@ struct BenchScene {
 std::vector<BenchScene> reference_scenes() {
   using nlohmann::json;
   return {
-      {"flock_L14", json{{"box", {{"L", 14}}}, {"rods", {{"area_fraction", 0.11}}},
+      {"flock_L14", json{{"box", {{"L", 14}}},
+                         {"rods", {{"area_fraction", 0.11}}},
                          {"beads", {{"area_fraction", 0.60}}}}},
-      {"beads_only_L14", json{{"box", {{"L", 14}}}, {"rods", {{"count", 0}}},
-                              {"beads", {{"area_fraction", 0.60}}}}},
-      {"flock_L28", json{{"box", {{"L", 28}}}, {"rods", {{"area_fraction", 0.11}}},
+      {"beads_only_L14",
+       json{{"box", {{"L", 14}}}, {"rods", {{"count", 0}}}, {"beads", {{"area_fraction", 0.60}}}}},
+      {"flock_L28", json{{"box", {{"L", 28}}},
+                         {"rods", {{"area_fraction", 0.11}}},
                          {"beads", {{"area_fraction", 0.60}}}}},
   };
 }
 
 nlohmann::json stage_fractions(const StageTimes& t) {
   const double total = t.total();
-  return {{"free_flight", t.free_flight / total}, {"spheres", t.spheres / total},
-          {"neighbours", t.neighbours / total},   {"narrow_phase", t.narrow_phase / total},
-          {"solve", t.solve / total},             {"noise", t.noise / total},
+  return {{"free_flight", t.free_flight / total},
+          {"spheres", t.spheres / total},
+          {"neighbours", t.neighbours / total},
+          {"narrow_phase", t.narrow_phase / total},
+          {"solve", t.solve / total},
+          {"noise", t.noise / total},
           {"projection", t.projection / total}};
 }
 
@@ -57,11 +63,13 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
   nlohmann::json scene = bench.scene;
   apply_overrides(scene, overrides);
   Simulator sim(build_model(scene, std::string("bench scene ") + bench.name));
-  for (long i = 0; i < warmup; ++i) sim.step();
+  for (long i = 0; i < warmup; ++i)
+    sim.step();
   const WorkCounters before = sim.state().work;
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  for (long i = 0; i < steps; ++i) sim.step();
+  for (long i = 0; i < steps; ++i)
+    sim.step();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // CPU time of this (single-threaded) process: the per-core rate, robust to a loaded machine.
@@ -88,7 +96,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
           {"build", nlohmann::json::parse(build_info_json("rodbead bench", {"core"}))["identity"]}};
 }
 
-}  // namespace
+} // namespace
 
 int bench_main(int argc, char** argv) {
   std::string only;
@@ -97,22 +105,30 @@ int bench_main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
-    if (arg == "-h" || arg == "--help") return std::fputs(kHelp, stdout), 0;
-    if (arg == "--build-info") return std::puts(build_info_json("rodbead bench", {"core"}).c_str()), 0;
-    if (arg == "--scene" && has_value) only = argv[++i];
-    else if (arg == "--steps" && has_value) steps = std::atol(argv[++i]);
-    else if (arg == "--warmup" && has_value) warmup = std::atol(argv[++i]);
-    else if (arg == "--set" && has_value) overrides.push_back(argv[++i]);
+    if (arg == "-h" || arg == "--help")
+      return std::fputs(kHelp, stdout), 0;
+    if (arg == "--build-info")
+      return std::puts(build_info_json("rodbead bench", {"core"}).c_str()), 0;
+    if (arg == "--scene" && has_value)
+      only = argv[++i];
+    else if (arg == "--steps" && has_value)
+      steps = std::atol(argv[++i]);
+    else if (arg == "--warmup" && has_value)
+      warmup = std::atol(argv[++i]);
+    else if (arg == "--set" && has_value)
+      overrides.push_back(argv[++i]);
     else {
       std::fprintf(stderr, "rodbead bench: bad argument '%s'\n\n%s", arg.c_str(), kHelp);
       return 2;
     }
   }
-  if (steps <= 0 || warmup < 0) return std::fputs("rodbead bench: --steps must be > 0\n", stderr), 2;
+  if (steps <= 0 || warmup < 0)
+    return std::fputs("rodbead bench: --steps must be > 0\n", stderr), 2;
   bool ran = false;
   try {
     for (const auto& bench : reference_scenes()) {
-      if (!only.empty() && only != bench.name) continue;
+      if (!only.empty() && only != bench.name)
+        continue;
       std::puts(run_one(bench, overrides, warmup, steps).dump().c_str());
       std::fflush(stdout);
       ran = true;
@@ -121,8 +137,9 @@ int bench_main(int argc, char** argv) {
     std::fprintf(stderr, "rodbead bench: %s\n", e.what());
     return 1;
   }
-  if (!ran) return std::fprintf(stderr, "rodbead bench: no scene named '%s'\n", only.c_str()), 2;
+  if (!ran)
+    return std::fprintf(stderr, "rodbead bench: no scene named '%s'\n", only.c_str()), 2;
   return 0;
 }
 
-}  // namespace rodbead::cli
+} // namespace rodbead::cli

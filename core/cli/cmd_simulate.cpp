@@ -60,48 +60,66 @@ int parse(int argc, char** argv, Args& a) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (arg == "-h" || arg == "--help") return std::fputs(kHelp, stdout), 0;
-    if (arg == "--build-info") return std::puts(build_info_json("rodbead simulate", {"core"}).c_str()), 0;
-    if (arg == "--print-schema") return std::fputs(scene_schema_markdown().c_str(), stdout), 0;
+    if (arg == "-h" || arg == "--help")
+      return std::fputs(kHelp, stdout), 0;
+    if (arg == "--build-info")
+      return std::puts(build_info_json("rodbead simulate", {"core"}).c_str()), 0;
+    if (arg == "--print-schema")
+      return std::fputs(scene_schema_markdown().c_str(), stdout), 0;
     if (arg == "-o" || arg == "--output" || arg == "--set" || arg == "--checkpoint-every" ||
         arg == "--stop-after") {
       const char* v = value();
-      if (!v) return usage_error(arg + " needs a value");
+      if (!v)
+        return usage_error(arg + " needs a value");
       const long count = parse_count(v);
       const bool counted = arg == "--checkpoint-every" || arg == "--stop-after";
       if (counted && count < (arg == "--checkpoint-every" ? 1 : 0))
         return usage_error(arg + " needs a whole number" +
                            (arg == "--checkpoint-every" ? " >= 1" : " >= 0") + ", got '" + v + "'");
-      if (arg == "--set") a.overrides.push_back(v);
-      else if (arg == "--checkpoint-every") a.run.checkpoint_every = count;
-      else if (arg == "--stop-after") a.run.stop_after = count;
-      else a.output = v;
-    } else if (arg == "--resume") a.run.resume = true;
-    else if (arg == "--check") a.check = true;
-    else if (arg == "--quiet") a.quiet = true;
-    else if (!arg.empty() && arg[0] == '-') return usage_error("unknown option " + arg);
-    else if (a.scene.empty()) a.scene = arg;
-    else return usage_error("more than one scene file: " + a.scene + ", " + arg);
+      if (arg == "--set")
+        a.overrides.push_back(v);
+      else if (arg == "--checkpoint-every")
+        a.run.checkpoint_every = count;
+      else if (arg == "--stop-after")
+        a.run.stop_after = count;
+      else
+        a.output = v;
+    } else if (arg == "--resume")
+      a.run.resume = true;
+    else if (arg == "--check")
+      a.check = true;
+    else if (arg == "--quiet")
+      a.quiet = true;
+    else if (!arg.empty() && arg[0] == '-')
+      return usage_error("unknown option " + arg);
+    else if (a.scene.empty())
+      a.scene = arg;
+    else
+      return usage_error("more than one scene file: " + a.scene + ", " + arg);
   }
-  if (a.scene.empty()) return usage_error("no scene file");
-  if (a.output.empty() && !a.check) return usage_error("no output file (-o OUT.h5)");
+  if (a.scene.empty())
+    return usage_error("no scene file");
+  if (a.output.empty() && !a.check)
+    return usage_error("no output file (-o OUT.h5)");
   return -1;
 }
 
 void print_model(const Model& m) {
-  std::printf("rods %zu, beads %zu, box %.4g mm, Gamma %.4g, dt %.3g s, %lld frames of %lld steps,\n"
-              "rod mass %.5g mg, I_axis %.5g, I_perp %.5g mg mm^2, projected area %.5g mm^2,\n"
-              "restitution threshold %.4g mm/s\n",
-              m.rod_count, m.bead_count, m.box_length, m.gamma(), m.dt, (long long)m.total_frames,
-              (long long)m.steps_per_frame, m.rod.mass, m.rod.inertia_axis, m.rod.inertia_perp,
-              m.rod.projected_area, m.restitution_threshold);
+  std::printf(
+      "rods %zu, beads %zu, box %.4g mm, Gamma %.4g, dt %.3g s, %lld frames of %lld steps,\n"
+      "rod mass %.5g mg, I_axis %.5g, I_perp %.5g mg mm^2, projected area %.5g mm^2,\n"
+      "restitution threshold %.4g mm/s\n",
+      m.rod_count, m.bead_count, m.box_length, m.gamma(), m.dt, (long long)m.total_frames,
+      (long long)m.steps_per_frame, m.rod.mass, m.rod.inertia_axis, m.rod.inertia_perp,
+      m.rod.projected_area, m.restitution_threshold);
 }
 
-}  // namespace
+} // namespace
 
 int simulate_main(int argc, char** argv) {
   Args a;
-  if (const int code = parse(argc, argv, a); code >= 0) return code;
+  if (const int code = parse(argc, argv, a); code >= 0)
+    return code;
   Model model;
   try {
     model = load_scene(a.scene, a.overrides);
@@ -109,7 +127,8 @@ int simulate_main(int argc, char** argv) {
     std::fprintf(stderr, "rodbead simulate: %s\n", e.what());
     return 2;
   }
-  if (a.check) return print_model(model), 0;
+  if (a.check)
+    return print_model(model), 0;
   a.run.output = a.output;
   a.run.progress = !a.quiet && isatty(STDERR_FILENO);
   try {
@@ -126,4 +145,4 @@ int simulate_main(int argc, char** argv) {
   }
 }
 
-}  // namespace rodbead::cli
+} // namespace rodbead::cli

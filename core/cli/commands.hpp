@@ -4,7 +4,7 @@
 // (0 only on success). The `rodbead` executable (pipeline/rodbead_main.cpp) dispatches to them.
 namespace rodbead::cli {
 
-int simulate_main(int argc, char** argv);  // rodbead simulate SCENE.json -o OUT.h5 [--set k=v]...
-int bench_main(int argc, char** argv);     // rodbead bench [--scene NAME] [--steps N]
+int simulate_main(int argc, char** argv); // rodbead simulate SCENE.json -o OUT.h5 [--set k=v]...
+int bench_main(int argc, char** argv);    // rodbead bench [--scene NAME] [--steps N]
 
-}  // namespace rodbead::cli
+} // namespace rodbead::cli

@@ -11,8 +11,12 @@ namespace rodbead {
 
 using Mat3 = Eigen::Matrix3d;
 
-inline bool is_rod(const Model& m, int body) { return std::size_t(body) < m.rod_count; }
-inline std::size_t bead_index(const Model& m, int body) { return std::size_t(body) - m.rod_count; }
+inline bool is_rod(const Model& m, int body) {
+  return std::size_t(body) < m.rod_count;
+}
+inline std::size_t bead_index(const Model& m, int body) {
+  return std::size_t(body) - m.rod_count;
+}
 
 inline double body_mass(const Model& m, int body) {
   return is_rod(m, body) ? m.rod.mass : m.bead_mass;
@@ -51,8 +55,9 @@ inline Vec3& body_angular_velocity(const Model& m, State& s, int body) {
 
 // Centre of a constituent sphere (k = index within a rod; ignored for beads).
 inline Vec3 sphere_centre(const Model& m, const State& s, int body, int k) {
-  if (!is_rod(m, body)) return s.beads.position[bead_index(m, body)];
+  if (!is_rod(m, body))
+    return s.beads.position[bead_index(m, body)];
   return s.rods.position[body] + m.rod.offset[k] * s.rods.axis[body];
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -13,20 +13,25 @@ namespace {
 std::vector<double> flatten(const std::vector<Vec3>& v) {
   std::vector<double> out(3 * v.size());
   for (std::size_t i = 0; i < v.size(); ++i)
-    for (int d = 0; d < 3; ++d) out[3 * i + d] = v[i][d];
+    for (int d = 0; d < 3; ++d)
+      out[3 * i + d] = v[i][d];
   return out;
 }
 
-std::vector<Vec3> unflatten(const std::vector<double>& flat, std::size_t n, const std::string& what) {
-  if (flat.size() != 3 * n) throw h5::Error("checkpoint: " + what + " has the wrong size");
+std::vector<Vec3> unflatten(const std::vector<double>& flat, std::size_t n,
+                            const std::string& what) {
+  if (flat.size() != 3 * n)
+    throw h5::Error("checkpoint: " + what + " has the wrong size");
   std::vector<Vec3> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
   return out;
 }
 
-}  // namespace
+} // namespace
 
-void write_checkpoint(const std::string& path, const Model& m, const State& s, std::int64_t frames) {
+void write_checkpoint(const std::string& path, const Model& m, const State& s,
+                      std::int64_t frames) {
   const std::string temporary = path + ".tmp";
   {
     h5::Handle file = h5::create_file(temporary);
@@ -60,11 +65,13 @@ State read_checkpoint(const std::string& path, const Model& m, std::int64_t& fra
   s.rods.angular_velocity =
       unflatten(h5::read_array<double>(file, "rod_angular_velocity"), m.rod_count, "rods");
   s.rods.plate_impacts = h5::read_array<std::uint64_t>(file, "rod_plate_impacts");
-  s.beads.position = unflatten(h5::read_array<double>(file, "bead_position"), m.bead_count, "beads");
-  s.beads.velocity = unflatten(h5::read_array<double>(file, "bead_velocity"), m.bead_count, "beads");
+  s.beads.position =
+      unflatten(h5::read_array<double>(file, "bead_position"), m.bead_count, "beads");
+  s.beads.velocity =
+      unflatten(h5::read_array<double>(file, "bead_velocity"), m.bead_count, "beads");
   s.beads.angular_velocity =
       unflatten(h5::read_array<double>(file, "bead_angular_velocity"), m.bead_count, "beads");
   return s;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

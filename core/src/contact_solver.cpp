@@ -59,7 +59,8 @@ void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
 }
 
 int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
-  if (ws.local_index[body] >= 0) return ws.local_index[body];
+  if (ws.local_index[body] >= 0)
+    return ws.local_index[body];
   SolverBody b;
   b.body = body;
   b.mass = body_mass(m, body);
@@ -91,14 +92,16 @@ void apply_impulse(SolverWorkspace& ws, const ContactConstraint& c, const Vec3& 
   SolverBody& a = ws.bodies[c.a];
   a.v += a.inverse_mass * p;
   a.w += a.inverse_inertia * c.ra.cross(p);
-  if (c.b < 0) return;
+  if (c.b < 0)
+    return;
   SolverBody& b = ws.bodies[c.b];
   b.v -= b.inverse_mass * p;
   b.w -= b.inverse_inertia * c.rb.cross(p);
 }
 
 int find_island(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  while (parent[i] != i)
+    i = parent[i] = parent[parent[i]];
   return i;
 }
 
@@ -148,7 +151,8 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, b
     const Eigen::Vector2d ut(u_after_normal.dot(c.t1), u_after_normal.dot(c.t2));
     const double radius = c.mu * (c.pn_compression + c.pn_restitution + dpn);
     Eigen::Vector2d pt = c.pt - c.tangent_mass * ut;
-    if (pt.norm() > radius) pt *= radius / pt.norm();
+    if (pt.norm() > radius)
+      pt *= radius / pt.norm();
     dpt = pt - c.pt;
   }
   Vec3 dp = dpn * c.n + dpt.x() * c.t1 + dpt.y() * c.t2;
@@ -183,9 +187,11 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
     // simultaneous contacts are visited biases neither end of a body.
     for (std::size_t i = 0; i < end - begin; ++i) {
       const std::size_t k = sweep % 2 ? begin + i : end - 1 - i;
-      change = std::max(change, solve_contact(ws, ws.constraints[ws.island_order[k]], wall_v, restitution));
+      change = std::max(change,
+                        solve_contact(ws, ws.constraints[ws.island_order[k]], wall_v, restitution));
     }
-    if (change <= m.velocity_tolerance) return sweep;
+    if (change <= m.velocity_tolerance)
+      return sweep;
   }
   return m.max_sweeps;
 }
@@ -201,7 +207,8 @@ int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitut
     while (end < ws.island_order.size() &&
            ws.bodies[ws.constraints[ws.island_order[end]].a].island == island)
       impact |= ws.constraints[ws.island_order[end++]].restitution_target > 0;
-    if (!restitution || impact) most = std::max(most, sweep_island(m, ws, k, end, wall_v, restitution));
+    if (!restitution || impact)
+      most = std::max(most, sweep_island(m, ws, k, end, wall_v, restitution));
     k = end;
   }
   return most;
@@ -210,7 +217,8 @@ int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitut
 // Constraint indices grouped by island, in contact order within each island (deterministic).
 void order_by_island(SolverWorkspace& ws) {
   ws.island_order.resize(ws.constraints.size());
-  for (std::size_t i = 0; i < ws.constraints.size(); ++i) ws.island_order[i] = int(i);
+  for (std::size_t i = 0; i < ws.constraints.size(); ++i)
+    ws.island_order[i] = int(i);
   std::stable_sort(ws.island_order.begin(), ws.island_order.end(), [&](int x, int y) {
     return ws.bodies[ws.constraints[x].a].island < ws.bodies[ws.constraints[y].a].island;
   });
@@ -233,19 +241,21 @@ std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v, std::uint64_t& vi
     const Vec3 dv = b.v - b.v_compressed, dw = b.w - b.w_compressed;
     ws.island_energy_before[root] += kinetic_energy(b, b.v_before, b.w_before, wall_v);
     ws.island_energy_compressed[root] += kinetic_energy(b, b.v_compressed, b.w_compressed, wall_v);
-    ws.island_a[root] += b.mass * (b.v_compressed - Vec3(0, 0, wall_v)).dot(dv) +
-                         b.w_compressed.dot(b.inertia * dw);
+    ws.island_a[root] +=
+        b.mass * (b.v_compressed - Vec3(0, 0, wall_v)).dot(dv) + b.w_compressed.dot(b.inertia * dw);
     ws.island_b[root] += b.mass * dv.squaredNorm() + dw.dot(b.inertia * dw);
   }
   std::uint64_t clamps = 0;
-  std::vector<double>& scale = ws.island_a;  // reused: a -> s once computed
+  std::vector<double>& scale = ws.island_a; // reused: a -> s once computed
   for (std::size_t i = 0; i < n; ++i) {
-    if (ws.bodies[i].island != int(i)) continue;
+    if (ws.bodies[i].island != int(i))
+      continue;
     const double e0 = ws.island_energy_before[i], e1 = ws.island_energy_compressed[i];
     const double a = ws.island_a[i], b = ws.island_b[i];
     const double e2 = e1 + a + 0.5 * b;
     double s = 1;
-    if (e1 > e0 * (1 + 1e-12)) ++violations;
+    if (e1 > e0 * (1 + 1e-12))
+      ++violations;
     if (e2 > e0 * (1 + 1e-12) && b > 0) {
       const double room = std::max(0.0, e0 - e1);
       s = std::clamp((-a + std::sqrt(std::max(0.0, a * a + 2 * b * room))) / b, 0.0, 1.0);
@@ -255,26 +265,31 @@ std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v, std::uint64_t& vi
   }
   for (auto& b : ws.bodies) {
     const double s = scale[b.island];
-    if (s == 1) continue;
+    if (s == 1)
+      continue;
     b.v = b.v_compressed + s * (b.v - b.v_compressed);
     b.w = b.w_compressed + s * (b.w - b.w_compressed);
   }
   return clamps;
 }
 
-}  // namespace
+} // namespace
 
 SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>& contacts,
                            double wall_v, SolverWorkspace& ws) {
   SolveReport report;
-  if (contacts.empty()) return report;
+  if (contacts.empty())
+    return report;
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
   ws.bodies.clear();
   ws.constraints.clear();
   ws.island_parent.resize(2 * contacts.size());
-  for (std::size_t i = 0; i < ws.island_parent.size(); ++i) ws.island_parent[i] = int(i);
-  for (const auto& contact : contacts) ws.constraints.push_back(make_constraint(m, s, contact, wall_v, ws));
-  for (auto& b : ws.bodies) b.island = find_island(ws.island_parent, b.island);
+  for (std::size_t i = 0; i < ws.island_parent.size(); ++i)
+    ws.island_parent[i] = int(i);
+  for (const auto& contact : contacts)
+    ws.constraints.push_back(make_constraint(m, s, contact, wall_v, ws));
+  for (auto& b : ws.bodies)
+    b.island = find_island(ws.island_parent, b.island);
   order_by_island(ws);
 
   report.sweeps = run_sweeps(m, ws, wall_v, false);
@@ -284,11 +299,13 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   }
   const bool any_impact = std::any_of(ws.constraints.begin(), ws.constraints.end(),
                                       [](const auto& c) { return c.restitution_target > 0; });
-  if (any_impact) report.sweeps += run_sweeps(m, ws, wall_v, true);
+  if (any_impact)
+    report.sweeps += run_sweeps(m, ws, wall_v, true);
   report.energy_clamps = guard_energy(ws, wall_v, report.energy_violations);
 
   for (const auto& c : ws.constraints)
-    if (relative_velocity(ws, c, wall_v).dot(c.n) < -m.velocity_tolerance) ++report.unresolved;
+    if (relative_velocity(ws, c, wall_v).dot(c.n) < -m.velocity_tolerance)
+      ++report.unresolved;
   for (const auto& b : ws.bodies) {
     body_velocity(m, s, b.body) = b.v;
     body_angular_velocity(m, s, b.body) = b.w;
@@ -297,4 +314,4 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   return report;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

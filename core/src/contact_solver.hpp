@@ -12,22 +12,22 @@ namespace rodbead {
 
 // Hot per-body data copied in for the bodies that have contacts this step (Box2D's b2BodyState).
 struct SolverBody {
-  int body;  // global id
+  int body; // global id
   double inverse_mass, mass;
-  Mat3 inverse_inertia, inertia;  // world frame
-  Vec3 v, w;                      // lab-frame velocity and angular velocity
-  Vec3 v_before, w_before;        // at the start of the solve
+  Mat3 inverse_inertia, inertia; // world frame
+  Vec3 v, w;                     // lab-frame velocity and angular velocity
+  Vec3 v_before, w_before;       // at the start of the solve
   Vec3 v_compressed, w_compressed;
   int island;
 };
 
 // One contact as the solver sees it (Box2D's b2ContactConstraint).
 struct ContactConstraint {
-  int a, b;  // solver-body indices; b = -1 for a wall
+  int a, b; // solver-body indices; b = -1 for a wall
   Vec3 n, t1, t2, ra, rb;
-  Mat3 k;                        // relative-velocity change per unit impulse
-  double normal_mass_inv;        // k_n = n^T K n
-  Eigen::Matrix2d tangent_mass;  // (T^T K T)^-1
+  Mat3 k;                       // relative-velocity change per unit impulse
+  double normal_mass_inv;       // k_n = n^T K n
+  Eigen::Matrix2d tangent_mass; // (T^T K T)^-1
   double mu, approach_speed, restitution_target;
   double pn_compression = 0, pn_restitution = 0;
   Eigen::Vector2d pt = Eigen::Vector2d::Zero();
@@ -36,17 +36,17 @@ struct ContactConstraint {
 struct SolverWorkspace {
   std::vector<SolverBody> bodies;
   std::vector<ContactConstraint> constraints;
-  std::vector<int> local_index;  // global body id -> solver body, -1 when absent
+  std::vector<int> local_index; // global body id -> solver body, -1 when absent
   std::vector<int> island_parent;
-  std::vector<int> island_order;  // constraint indices grouped by island
+  std::vector<int> island_order; // constraint indices grouped by island
   std::vector<double> island_energy_before, island_a, island_b, island_energy_compressed;
 };
 
 struct SolveReport {
-  int sweeps = 0;                 // compression + restitution sweeps
-  std::uint64_t unresolved = 0;   // contacts still approaching faster than the tolerance
+  int sweeps = 0;               // compression + restitution sweeps
+  std::uint64_t unresolved = 0; // contacts still approaching faster than the tolerance
   std::uint64_t energy_clamps = 0;
-  std::uint64_t energy_violations = 0;  // compression alone ended above the initial energy
+  std::uint64_t energy_violations = 0; // compression alone ended above the initial energy
 };
 
 // Resolves velocities for `contacts` at wall velocity `wall_velocity` (base, lid and side walls
@@ -60,7 +60,7 @@ struct ProjectionWorkspace {
     Vec3 translation = Vec3::Zero(), rotation = Vec3::Zero();
     int contacts = 0;
   };
-  std::vector<int> local_index;  // global body id -> slot, -1 when absent
+  std::vector<int> local_index; // global body id -> slot, -1 when absent
   std::vector<int> bodies;
   std::vector<Correction> correction;
 };
@@ -71,4 +71,4 @@ struct ProjectionWorkspace {
 double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
                         double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws);
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -8,7 +8,9 @@
 namespace rodbead {
 namespace {
 
-Material pair_material(const Model& m) { return m.particle_particle; }
+Material pair_material(const Model& m) {
+  return m.particle_particle;
+}
 
 Material plate_material(const Model& m, const Spheres& s, std::size_t i) {
   return s.is_rod_sphere(i) ? m.rod_plate : m.bead_wall;
@@ -20,17 +22,17 @@ Material side_material(const Model& m, const Spheres& s, std::size_t i) {
 
 std::uint64_t sphere_pairs(const Model& m, const Spheres& s, NeighbourList& list,
                            std::vector<Contact>& out) {
-  return for_touching_pairs(s, list, [&](const SpherePair& p, double dx, double dy, double dz,
-                                         double d2) {
-    const SphereCentre& a = s.centre[p.first];
-    const double reach = a.radius + s.centre[p.second].radius;
-    const double d = std::sqrt(d2);
-    const Vec3 normal = d > 0 ? Vec3(dx / d, dy / d, dz / d) : Vec3::UnitZ();
-    const double gap = d - reach;
-    out.push_back({ContactKind::particle, p.first, p.second, s.body[p.first], s.body[p.second],
-                   normal, Vec3(a.x, a.y, a.z) - normal * (a.radius + 0.5 * gap), gap,
-                   pair_material(m), Vec3(p.shift_x, p.shift_y, 0)});
-  });
+  return for_touching_pairs(
+      s, list, [&](const SpherePair& p, double dx, double dy, double dz, double d2) {
+        const SphereCentre& a = s.centre[p.first];
+        const double reach = a.radius + s.centre[p.second].radius;
+        const double d = std::sqrt(d2);
+        const Vec3 normal = d > 0 ? Vec3(dx / d, dy / d, dz / d) : Vec3::UnitZ();
+        const double gap = d - reach;
+        out.push_back({ContactKind::particle, p.first, p.second, s.body[p.first], s.body[p.second],
+                       normal, Vec3(a.x, a.y, a.z) - normal * (a.radius + 0.5 * gap), gap,
+                       pair_material(m), Vec3(p.shift_x, p.shift_y, 0)});
+      });
 }
 
 // Base and (if present) lid in one pass over the spheres: the gap tests are two subtractions and
@@ -62,7 +64,8 @@ void lateral_wall(const Model& m, const Spheres& s, std::vector<Contact>& out) {
       out.push_back({ContactKind::outer_wall, std::int32_t(i), -1, s.body[i], -1, -radial,
                      Vec3(c, c, sc.z) + radial * m.boundary_outer_radius, outer_gap,
                      side_material(m, s, i), Vec3::Zero()});
-    if (m.boundary != LateralBoundary::annulus) continue;
+    if (m.boundary != LateralBoundary::annulus)
+      continue;
     const double inner_gap = rho - m.boundary_inner_radius - sc.radius;
     if (inner_gap < 0)
       out.push_back({ContactKind::inner_wall, std::int32_t(i), -1, s.body[i], -1, radial,
@@ -75,7 +78,7 @@ bool pair_order(const Contact& a, const Contact& b) {
   return a.sphere_a != b.sphere_a ? a.sphere_a < b.sphere_a : a.sphere_b < b.sphere_b;
 }
 
-}  // namespace
+} // namespace
 
 void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double base_z,
                    double lid_z, std::vector<Contact>& contacts, ContactCounts& counts) {
@@ -86,11 +89,12 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   std::sort(contacts.begin(), contacts.end(), pair_order);
   plates(m, s, base_z, lid_z, contacts);
   counts.plate_checks += s.size();
-  if (m.lid) counts.lid_checks += s.size();
+  if (m.lid)
+    counts.lid_checks += s.size();
   if (!m.periodic()) {
     lateral_wall(m, s, contacts);
     counts.boundary_checks += s.size();
   }
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -12,17 +12,23 @@
 
 namespace rodbead {
 
-enum class ContactKind : std::uint8_t { particle = 0, base = 1, lid = 2, outer_wall = 3, inner_wall = 4 };
+enum class ContactKind : std::uint8_t {
+  particle = 0,
+  base = 1,
+  lid = 2,
+  outer_wall = 3,
+  inner_wall = 4
+};
 
 struct Contact {
   ContactKind kind;
-  std::int32_t sphere_a, sphere_b;  // sphere_b = -1 for walls
-  std::int32_t body_a, body_b;      // body_b = -1 for walls
-  Vec3 normal;                      // unit, pointing from b (or the wall) into a
-  Vec3 point;                       // contact point (mm, in a's unwrapped frame)
-  double gap;                       // surface separation, negative when overlapping (mm)
+  std::int32_t sphere_a, sphere_b; // sphere_b = -1 for walls
+  std::int32_t body_a, body_b;     // body_b = -1 for walls
+  Vec3 normal;                     // unit, pointing from b (or the wall) into a
+  Vec3 point;                      // contact point (mm, in a's unwrapped frame)
+  double gap;                      // surface separation, negative when overlapping (mm)
   Material material;
-  Vec3 shift_b;  // periodic shift that brings body b next to a (zero for walls)
+  Vec3 shift_b; // periodic shift that brings body b next to a (zero for walls)
 };
 
 struct ContactCounts {
@@ -31,8 +37,7 @@ struct ContactCounts {
 
 // Fills `contacts` (cleared first) with every contact of the current configuration.
 // base_z and lid_z are the plate heights now.
-void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& list,
-                   double base_z, double lid_z, std::vector<Contact>& contacts,
-                   ContactCounts& counts);
+void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& list, double base_z,
+                   double lid_z, std::vector<Contact>& contacts, ContactCounts& counts);
 
-}  // namespace rodbead
+} // namespace rodbead

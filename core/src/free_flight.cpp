@@ -16,7 +16,7 @@ Vec3 rotate(const Vec3& v, const Vec3& unit_axis, double angle) {
   return v * c + unit_axis.cross(v) * s + unit_axis * unit_axis.dot(v) * (1 - c);
 }
 
-}  // namespace
+} // namespace
 
 void free_flight_rods(const Model& m, RodState& rods, double dt) {
   const double fall = 0.5 * m.gravity * dt * dt, dv = m.gravity * dt;
@@ -31,7 +31,8 @@ void free_flight_rods(const Model& m, RodState& rods, double dt) {
     Vec3& a = rods.axis[r];
     const Vec3 L = ip * w + (ia - ip) * w.dot(a) * a;
     const double l = L.norm();
-    if (l == 0) continue;
+    if (l == 0)
+      continue;
     a = rotate(a, L / l, l * dt / ip).normalized();
     w = L / ip + (1 / ia - 1 / ip) * L.dot(a) * a;
   }
@@ -48,4 +49,4 @@ void free_flight_beads(const Model& m, BeadState& beads, double dt) {
   }
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -10,4 +10,4 @@ namespace rodbead {
 void free_flight_rods(const Model& model, RodState& rods, double dt);
 void free_flight_beads(const Model& model, BeadState& beads, double dt);
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -17,7 +17,7 @@ struct Error : std::runtime_error {
 
 // Owns one HDF5 identifier and closes it with the right function.
 class Handle {
- public:
+public:
   Handle() = default;
   Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what);
   ~Handle() { reset(); }
@@ -29,12 +29,12 @@ class Handle {
   operator hid_t() const { return id_; }
   void reset();
 
- private:
+private:
   hid_t id_ = -1;
   herr_t (*close_)(hid_t) = nullptr;
 };
 
-Handle create_file(const std::string& path);  // truncates
+Handle create_file(const std::string& path); // truncates
 Handle open_file(const std::string& path, bool writable);
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);
@@ -56,7 +56,7 @@ template <class T> std::vector<T> read_array(hid_t parent, const std::string& na
 
 // A dataset growing by one frame at a time along its first axis: shape [T][row...].
 class Series {
- public:
+public:
   Series() = default;
   // Creates `name` under `parent` with per-frame shape `row` (empty for scalars).
   template <class T>
@@ -67,11 +67,11 @@ class Series {
   void truncate(hsize_t frames);
   hsize_t frames() const { return frames_; }
 
- private:
+private:
   Handle dataset_;
   hid_t type_ = -1;
   std::vector<hsize_t> row_;
   hsize_t frames_ = 0;
 };
 
-}  // namespace rodbead::h5
+} // namespace rodbead::h5

@@ -1,6 +1,7 @@
 // Initial conditions, all at rest on the base at t = 0:
 //   rods: random sequential placement of horizontal rods (random in-plane heading, or all along +x
-//         for `aligned`), rejecting any overlap of their spheres' shadows, tail spheres on the base;
+//         for `aligned`), rejecting any overlap of their spheres' shadows, tail spheres on the
+//         base;
 //   beads: a random subset of the sites of a triangular lattice (commensurate with the periodic
 //         box, as wide as leaves ~10 % spare sites) that do not touch a rod, at random heights in
 //         the lower half of the gap. Random sequential placement jams near an area fraction of
@@ -18,16 +19,18 @@
 namespace rodbead {
 namespace {
 
-constexpr double kMargin = 0.01;  // mm of clearance between placed particles
+constexpr double kMargin = 0.01; // mm of clearance between placed particles
 
 double uniform(const Model& m, std::uint64_t id, std::uint64_t counter, int word) {
   return unit_interval(random_words(m.seed, RandomStream::initial_condition, id, counter)[word]);
 }
 
 bool inside_domain(const Model& m, double x, double y, double r) {
-  if (m.periodic()) return true;
+  if (m.periodic())
+    return true;
   const double c = 0.5 * m.box_length, rho = std::hypot(x - c, y - c);
-  if (rho + r > m.boundary_outer_radius - kMargin) return false;
+  if (rho + r > m.boundary_outer_radius - kMargin)
+    return false;
   return m.boundary != LateralBoundary::annulus || rho - r > m.boundary_inner_radius + kMargin;
 }
 
@@ -55,7 +58,8 @@ bool disks_overlap(const Model& m, const State& s, int rod, double x, double y, 
     const double dx = periodic_delta(m, x - (p.x() + m.rod.offset[k] * a.x()));
     const double dy = periodic_delta(m, y - (p.y() + m.rod.offset[k] * a.y()));
     const double reach = r + m.rod.radius[k] + kMargin;
-    if (dx * dx + dy * dy < reach * reach) return true;
+    if (dx * dx + dy * dy < reach * reach)
+      return true;
   }
   return false;
 }
@@ -66,7 +70,8 @@ template <class F> void for_rods_near(const Model& m, const RodGrid& g, double x
   if (g.n < 5) {
     for (const auto& cell : g.cells)
       for (int rod : cell)
-        if (f(rod)) return;
+        if (f(rod))
+          return;
     return;
   }
   const int cx = std::clamp(int(std::floor(x / g.cell)), 0, g.n - 1);
@@ -81,7 +86,8 @@ template <class F> void for_rods_near(const Model& m, const RodGrid& g, double x
         continue;
       }
       for (int rod : g.cells[std::size_t(iy) * g.n + ix])
-        if (f(rod)) return;
+        if (f(rod))
+          return;
     }
 }
 
@@ -104,7 +110,8 @@ bool rod_fits(const Model& m, const State& s, const RodGrid& g, int candidate) {
 
 void place_rods(const Model& m, State& s) {
   s.rods.resize(m.rod_count);
-  if (!m.rod_count) return;
+  if (!m.rod_count)
+    return;
   RodGrid grid(m.box_length, m.rod.length);
   const double z = m.base_height(0) + m.rod.radius.front();
   constexpr int kAttempts = 20000;
@@ -132,7 +139,8 @@ std::vector<Vec3> lattice_sites(const Model& m, const State& s, double spacing) 
   const double r = m.bead_radius;
   const int columns = std::max(1, int(std::floor(m.box_length / spacing)));
   int rows = std::max(1, int(std::floor(m.box_length / (spacing * std::sqrt(3.0) / 2))));
-  if (m.periodic() && rows % 2) --rows;  // an even row count keeps the lattice periodic
+  if (m.periodic() && rows % 2)
+    --rows; // an even row count keeps the lattice periodic
   const double sx = m.box_length / columns, sy = m.box_length / rows;
   RodGrid grid(m.box_length, m.rod.length);
   for (std::size_t rod = 0; rod < s.rods.size(); ++rod)
@@ -141,23 +149,28 @@ std::vector<Vec3> lattice_sites(const Model& m, const State& s, double spacing) 
   for (int row = 0; row < rows; ++row)
     for (int col = 0; col < columns; ++col) {
       const double x = (col + 0.5 * (row % 2) + 0.25) * sx, y = (row + 0.5) * sy;
-      if (!inside_domain(m, x, y, r)) continue;
+      if (!inside_domain(m, x, y, r))
+        continue;
       bool clash = false;
       if (m.rod_count)
-        for_rods_near(m, grid, x, y, [&](int rod) { return clash = disks_overlap(m, s, rod, x, y, r); });
-      if (!clash) sites.emplace_back(x, y, 0);
+        for_rods_near(m, grid, x, y,
+                      [&](int rod) { return clash = disks_overlap(m, s, rod, x, y, r); });
+      if (!clash)
+        sites.emplace_back(x, y, 0);
     }
   return sites;
 }
 
 void place_beads(const Model& m, State& s) {
   s.beads.resize(m.bead_count);
-  if (!m.bead_count) return;
+  if (!m.bead_count)
+    return;
   // The widest triangular lattice that still leaves about 10 % spare free sites: beads start as
   // far apart as the area fraction allows, not in touching rows.
   const double densest = 2 * m.bead_radius + kMargin;
-  const double area = m.periodic() ? m.box_length * m.box_length
-                                   : std::numbers::pi * m.boundary_outer_radius * m.boundary_outer_radius;
+  const double area = m.periodic()
+                          ? m.box_length * m.box_length
+                          : std::numbers::pi * m.boundary_outer_radius * m.boundary_outer_radius;
   double spacing = std::max(densest, std::sqrt(area * 2 / std::sqrt(3.0) / (1.1 * m.bead_count)));
   std::vector<Vec3> sites = lattice_sites(m, s, spacing);
   while (sites.size() < std::size_t(1.05 * double(m.bead_count)) && spacing > densest) {
@@ -168,7 +181,7 @@ void place_beads(const Model& m, State& s) {
     throw std::runtime_error("cannot place " + std::to_string(m.bead_count) + " beads: only " +
                              std::to_string(sites.size()) +
                              " free lattice sites; lower /beads/area_fraction or /beads/count");
-  for (std::size_t i = 0; i < m.bead_count; ++i) {  // partial Fisher-Yates shuffle
+  for (std::size_t i = 0; i < m.bead_count; ++i) { // partial Fisher-Yates shuffle
     const std::size_t j =
         i + std::size_t(uniform(m, m.rod_count + i, 0, 0) * double(sites.size() - i));
     std::swap(sites[i], sites[std::min(j, sites.size() - 1)]);
@@ -177,7 +190,7 @@ void place_beads(const Model& m, State& s) {
   }
 }
 
-}  // namespace
+} // namespace
 
 State make_initial_state(const Model& m) {
   State s;
@@ -186,4 +199,4 @@ State make_initial_state(const Model& m) {
   return s;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

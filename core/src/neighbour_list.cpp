@@ -7,9 +7,11 @@
 namespace rodbead {
 namespace {
 
-constexpr std::size_t kWheelSlots = 256;  // a power of two; longest wait between two tests, in steps
+constexpr std::size_t kWheelSlots = 256; // a power of two; longest wait between two tests, in steps
 
-double wrap(double x, double box) { return x - box * std::floor(x / box); }
+double wrap(double x, double box) {
+  return x - box * std::floor(x / box);
+}
 
 struct Grid {
   int cells_per_side;
@@ -22,7 +24,7 @@ Grid make_grid(const Spheres& s, const NeighbourList& list, double reach) {
     return {n, 0, list.box / n};
   }
   double lo = 0, hi = list.box;
-  for (const SphereCentre& c : s.centre) {  // particles stay inside the lateral wall
+  for (const SphereCentre& c : s.centre) { // particles stay inside the lateral wall
     lo = std::min({lo, c.x, c.y});
     hi = std::max({hi, c.x, c.y});
   }
@@ -48,7 +50,7 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
   for (std::size_t c = 1; c < list.cell_start.size(); ++c)
     list.cell_start[c] += list.cell_start[c - 1];
   list.cell_fill.assign(list.cell_start.begin(), list.cell_start.end() - 1);
-  for (std::size_t i = 0; i < s.size(); ++i)  // in index order: the build is deterministic
+  for (std::size_t i = 0; i < s.size(); ++i) // in index order: the build is deterministic
     list.cell_items[list.cell_fill[list.sphere_cell[i]]++] = std::int32_t(i);
 }
 
@@ -56,7 +58,8 @@ void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell) {
   const SphereCentre& a = s.centre[i];
   for (int k = list.cell_start[cell]; k < list.cell_start[cell + 1]; ++k) {
     const int j = list.cell_items[k];
-    if (j <= i || s.body[i] == s.body[j]) continue;
+    if (j <= i || s.body[i] == s.body[j])
+      continue;
     const SphereCentre& b = s.centre[j];
     double dx = b.x - a.x, dy = b.y - a.y;
     const double sx = list.periodic ? -list.box * std::round(dx / list.box) : 0;
@@ -65,7 +68,8 @@ void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell) {
     dy += sy;
     const double dz = b.z - a.z;
     const double reach = a.radius + b.radius + list.skin;
-    if (dx * dx + dy * dy + dz * dz > reach * reach) continue;
+    if (dx * dx + dy * dy + dz * dz > reach * reach)
+      continue;
     list.pairs.push_back({i, j, sx, sy});
   }
 }
@@ -89,7 +93,7 @@ void collect_pairs(const Spheres& s, const Grid& g, NeighbourList& list) {
   }
 }
 
-}  // namespace
+} // namespace
 
 void init_neighbour_list(const Model& model, NeighbourList& list) {
   list.skin = model.neighbour_skin;
@@ -101,9 +105,11 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
 }
 
 bool refresh_neighbour_list(Spheres& s, NeighbourList& list) {
-  if (list.built && s.max_anchor_move <= 0.5 * list.skin) return false;
+  if (list.built && s.max_anchor_move <= 0.5 * list.skin)
+    return false;
   double r_max = 0;
-  for (const SphereCentre& c : s.centre) r_max = std::max(r_max, c.radius);
+  for (const SphereCentre& c : s.centre)
+    r_max = std::max(r_max, c.radius);
   const Grid grid = make_grid(s, list, 2 * r_max + list.skin);
   bin_spheres(s, grid, list);
   collect_pairs(s, grid, list);
@@ -112,8 +118,8 @@ bool refresh_neighbour_list(Spheres& s, NeighbourList& list) {
   s.anchor_bound = 0;
   s.anchor_check = 0.5 * list.skin;
   list.built = true;
-  list.step = 0;  // the next pair pass tests every pair and schedules them afresh
+  list.step = 0; // the next pair pass tests every pair and schedules them afresh
   return true;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

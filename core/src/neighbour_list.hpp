@@ -21,8 +21,8 @@
 namespace rodbead {
 
 struct SpherePair {
-  std::int32_t first, second;  // first < second
-  double shift_x, shift_y;     // added to the second sphere's centre
+  std::int32_t first, second; // first < second
+  double shift_x, shift_y;    // added to the second sphere's centre
 };
 
 struct NeighbourList {
@@ -36,12 +36,12 @@ struct NeighbourList {
 
   // The pair schedule: wheel[(step) % wheel.size()] holds the pairs due at that step.
   std::vector<std::vector<std::int32_t>> wheel;
-  std::vector<std::int32_t> due;  // scratch: the pairs being tested this step
-  std::int64_t step = 0;          // steps since the build
-  double move_bound = 0;          // D: the largest per-step move the schedule assumes (mm)
-  double inverse_closing_per_step = 0;  // 1 / 2D
-  double typical_move = 0;        // floor of D (mm per step)
-  std::uint64_t full_passes = 0;  // steps in which every pair was tested
+  std::vector<std::int32_t> due;       // scratch: the pairs being tested this step
+  std::int64_t step = 0;               // steps since the build
+  double move_bound = 0;               // D: the largest per-step move the schedule assumes (mm)
+  double inverse_closing_per_step = 0; // 1 / 2D
+  double typical_move = 0;             // floor of D (mm per step)
+  std::uint64_t full_passes = 0;       // steps in which every pair was tested
 
   std::size_t size() const { return pairs.size(); }
 };
@@ -61,13 +61,14 @@ inline double pair_gap(const Spheres& s, const SpherePair& p, double& dx, double
   dz = a.z - b.z;
   d2 = dx * dx + dy * dy + dz * dz;
   const double reach = a.radius + b.radius;
-  return d2 >= reach * reach ? std::sqrt(d2) - reach : -1.0;  // exact value only when apart
+  return d2 >= reach * reach ? std::sqrt(d2) - reach : -1.0; // exact value only when apart
 }
 
 // Calls touching(pair) for every pair that overlaps now, testing only the pairs the schedule
 // says could; returns the number of pair tests made.
-template <class F> std::uint64_t for_touching_pairs(const Spheres& s, NeighbourList& list, F touching);
+template <class F>
+std::uint64_t for_touching_pairs(const Spheres& s, NeighbourList& list, F touching);
 
-}  // namespace rodbead
+} // namespace rodbead
 
 #include "neighbour_schedule.hpp"

@@ -41,8 +41,10 @@ Geometry current_geometry(const Model& m, const State& s, const Contact& c, doub
   const double ra = sphere_radius(m, c.body_a, c.sphere_a);
   const double mid = 0.5 * m.box_length;
   switch (c.kind) {
-  case ContactKind::base: return {ca.z() - ra - base_z, Vec3::UnitZ(), ca - ra * Vec3::UnitZ()};
-  case ContactKind::lid: return {lid_z - ca.z() - ra, -Vec3::UnitZ(), ca + ra * Vec3::UnitZ()};
+  case ContactKind::base:
+    return {ca.z() - ra - base_z, Vec3::UnitZ(), ca - ra * Vec3::UnitZ()};
+  case ContactKind::lid:
+    return {lid_z - ca.z() - ra, -Vec3::UnitZ(), ca + ra * Vec3::UnitZ()};
   case ContactKind::outer_wall:
   case ContactKind::inner_wall: {
     Vec3 radial(ca.x() - mid, ca.y() - mid, 0);
@@ -52,7 +54,8 @@ Geometry current_geometry(const Model& m, const State& s, const Contact& c, doub
       return {m.boundary_outer_radius - rho - ra, -radial, ca + ra * radial};
     return {rho - m.boundary_inner_radius - ra, radial, ca - ra * radial};
   }
-  case ContactKind::particle: break;
+  case ContactKind::particle:
+    break;
   }
   const Vec3 cb = sphere_centre(m, s, c.body_b, sphere_in_rod(m, c.sphere_b)) + c.shift_b;
   const double rb = sphere_radius(m, c.body_b, c.sphere_b);
@@ -67,13 +70,14 @@ double generalised_inverse_mass(const Model& m, const State& s, int body, const 
                                 const Vec3& n) {
   const Vec3 rn = r.cross(n);
   const double rotation = is_rod(m, body) ? rn.dot(rod_inverse_inertia(m, s.rods.axis[body]) * rn)
-                                          : 0.0;  // through a sphere's centre: no torque
+                                          : 0.0; // through a sphere's centre: no torque
   return 1 / body_mass(m, body) + rotation;
 }
 
 double smaller_diameter(const Model& m, const Contact& c) {
   const double ra = sphere_radius(m, c.body_a, c.sphere_a);
-  if (c.body_b < 0) return 2 * ra;
+  if (c.body_b < 0)
+    return 2 * ra;
   return 2 * std::min(ra, sphere_radius(m, c.body_b, c.sphere_b));
 }
 
@@ -90,14 +94,16 @@ void accumulate(const Model& m, const State& s, ProjectionWorkspace& ws, int bod
                 const Vec3& push) {
   ProjectionWorkspace::Correction& c = ws.correction[slot(ws, body)];
   c.translation += push / body_mass(m, body);
-  if (is_rod(m, body)) c.rotation += rod_inverse_inertia(m, s.rods.axis[body]) * r.cross(push);
+  if (is_rod(m, body))
+    c.rotation += rod_inverse_inertia(m, s.rods.axis[body]) * r.cross(push);
   c.contacts += 1;
 }
 
 void apply_corrections(const Model& m, State& s, ProjectionWorkspace& ws) {
   for (std::size_t i = 0; i < ws.bodies.size(); ++i) {
     ProjectionWorkspace::Correction& c = ws.correction[i];
-    if (c.contacts == 0) continue;
+    if (c.contacts == 0)
+      continue;
     const int body = ws.bodies[i];
     body_position(m, s, body) += c.translation / c.contacts;
     if (is_rod(m, body)) {
@@ -110,12 +116,13 @@ void apply_corrections(const Model& m, State& s, ProjectionWorkspace& ws) {
 
 void move_body(const Model& m, State& s, int body, const Vec3& r, const Vec3& push) {
   body_position(m, s, body) += push / body_mass(m, body);
-  if (!is_rod(m, body)) return;  // a sphere's orientation does not enter its geometry
+  if (!is_rod(m, body))
+    return; // a sphere's orientation does not enter its geometry
   Vec3& axis = s.rods.axis[body];
   axis = (axis + (rod_inverse_inertia(m, axis) * r.cross(push)).cross(axis)).normalized();
 }
 
-constexpr double kResolved = 1e-10;  // mm: overlap below this counts as removed
+constexpr double kResolved = 1e-10; // mm: overlap below this counts as removed
 
 // The correction that removes one contact's overlap, as a push on body a (and -push on b at rb).
 struct Push {
@@ -125,7 +132,8 @@ struct Push {
 
 Push contact_push(const Model& m, const State& s, const Contact& c, double base_z, double lid_z) {
   const Geometry g = current_geometry(m, s, c, base_z, lid_z);
-  if (g.gap >= -kResolved) return {false, {}, {}, {}};
+  if (g.gap >= -kResolved)
+    return {false, {}, {}, {}};
   State& mut = const_cast<State&>(s);
   const Vec3 ra = g.point - body_position(m, mut, c.body_a);
   double w = generalised_inverse_mass(m, s, c.body_a, ra, g.n);
@@ -144,10 +152,12 @@ bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts
   bool moved = false;
   for (const Contact& c : contacts) {
     const Push p = contact_push(m, s, c, base_z, lid_z);
-    if (!p.needed) continue;
+    if (!p.needed)
+      continue;
     moved = true;
     accumulate(m, s, ws, c.body_a, p.ra, p.push);
-    if (c.body_b >= 0) accumulate(m, s, ws, c.body_b, p.rb, -p.push);
+    if (c.body_b >= 0)
+      accumulate(m, s, ws, c.body_b, p.rb, -p.push);
   }
   apply_corrections(m, s, ws);
   return moved;
@@ -161,25 +171,29 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
   for (std::size_t i = 0; i < n; ++i) {
     const Contact& c = contacts[forward ? i : n - 1 - i];
     const Push p = contact_push(m, s, c, base_z, lid_z);
-    if (!p.needed) continue;
+    if (!p.needed)
+      continue;
     moved = true;
     move_body(m, s, c.body_a, p.ra, p.push);
-    if (c.body_b >= 0) move_body(m, s, c.body_b, p.rb, -p.push);
+    if (c.body_b >= 0)
+      move_body(m, s, c.body_b, p.rb, -p.push);
   }
   return moved;
 }
 
-}  // namespace
+} // namespace
 
 double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
                         double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws) {
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
   bool moved = true;
   int sweep = 0;
-  for (; sweep < sweeps / 2 && moved; ++sweep) moved = jacobi_sweep(m, s, contacts, base_z, lid_z, ws);
+  for (; sweep < sweeps / 2 && moved; ++sweep)
+    moved = jacobi_sweep(m, s, contacts, base_z, lid_z, ws);
   for (; sweep < sweeps && moved; ++sweep)
     moved = gauss_seidel_sweep(m, s, contacts, base_z, lid_z, sweep % 2 == 0);
-  for (int body : ws.bodies) ws.local_index[body] = -1;
+  for (int body : ws.bodies)
+    ws.local_index[body] = -1;
   ws.bodies.clear();
   ws.correction.clear();
   double worst = 0;
@@ -188,4 +202,4 @@ double project_overlaps(const Model& m, State& s, const std::vector<Contact>& co
   return worst;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -11,7 +11,8 @@ namespace rodbead {
 std::uint64_t apply_plate_noise(const Model& m, State& s, const std::vector<Contact>& contacts,
                                 const std::vector<ContactConstraint>& constraints,
                                 NoiseScratch& scratch) {
-  if (m.noise_eps == 0 || m.rod_count == 0) return 0;
+  if (m.noise_eps == 0 || m.rod_count == 0)
+    return 0;
   std::uint64_t draws = 0;
   auto& max_speed = scratch.max_speed;
   auto& kicked = scratch.kicked;
@@ -21,8 +22,10 @@ std::uint64_t apply_plate_noise(const Model& m, State& s, const std::vector<Cont
     const Contact& c = contacts[i];
     const double approach = constraints[i].approach_speed;
     const bool plate = c.kind == ContactKind::base || c.kind == ContactKind::lid;
-    if (!plate || !is_rod(m, c.body_a) || approach <= m.restitution_threshold) continue;
-    if (max_speed[c.body_a] == 0) kicked.push_back(c.body_a);
+    if (!plate || !is_rod(m, c.body_a) || approach <= m.restitution_threshold)
+      continue;
+    if (max_speed[c.body_a] == 0)
+      kicked.push_back(c.body_a);
     max_speed[c.body_a] = std::max(max_speed[c.body_a], approach);
   }
   for (int rod : kicked) {
@@ -36,4 +39,4 @@ std::uint64_t apply_plate_noise(const Model& m, State& s, const std::vector<Cont
   return draws;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

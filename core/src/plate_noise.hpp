@@ -5,8 +5,8 @@
 // rad/s. "Hits" means an impact (approach speed above the restitution threshold), not resting
 // contact. A rod with several plate impacts in one step gets one kick, with the largest v_rel.
 // With mode `set` (the default, the paper's wording "supply the rods with noisy angular velocity
-// omega_z = ...") the kick replaces the z component of the angular velocity; with `add` it is added.
-// eta comes from Philox keyed by (seed, rod id, the rod's impact counter): no loop-order
+// omega_z = ...") the kick replaces the z component of the angular velocity; with `add` it is
+// added. eta comes from Philox keyed by (seed, rod id, the rod's impact counter): no loop-order
 // dependence. With eps = 0 nothing is drawn.
 #include <vector>
 
@@ -15,8 +15,8 @@
 namespace rodbead {
 
 struct NoiseScratch {
-  std::vector<double> max_speed;  // per rod, zero between steps
-  std::vector<int> kicked;        // rods with an impact this step, in contact order
+  std::vector<double> max_speed; // per rod, zero between steps
+  std::vector<int> kicked;       // rods with an impact this step, in contact order
 };
 
 // `constraints` are the solver's view of `contacts` (same order), holding each contact's approach
@@ -26,4 +26,4 @@ std::uint64_t apply_plate_noise(const Model& model, State& state,
                                 const std::vector<ContactConstraint>& constraints,
                                 NoiseScratch& scratch);
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -26,20 +26,24 @@ double section_radius(const std::vector<double>& centre, const std::vector<doubl
 template <class F> double simpson(F f, double a, double b, int panels) {
   const double h = (b - a) / panels;
   double sum = f(a) + f(b);
-  for (int i = 1; i < panels; ++i) sum += f(a + i * h) * (i % 2 ? 4.0 : 2.0);
+  for (int i = 1; i < panels; ++i)
+    sum += f(a + i * h) * (i % 2 ? 4.0 : 2.0);
   return sum * h / 3.0;
 }
 
-}  // namespace
+} // namespace
 
 RodGeometry make_rod_geometry(const RodSpheres& spheres, double density) {
   const auto& radius = spheres.radius;
   const std::size_t n = radius.size();
-  if (n < 2) throw std::invalid_argument("a rod needs at least two spheres");
+  if (n < 2)
+    throw std::invalid_argument("a rod needs at least two spheres");
   const double span = spheres.length - radius.front() - radius.back();
-  if (span <= 0) throw std::invalid_argument("rod shorter than its end spheres");
+  if (span <= 0)
+    throw std::invalid_argument("rod shorter than its end spheres");
   std::vector<double> centre(n);
-  for (std::size_t k = 0; k < n; ++k) centre[k] = radius.front() + span * k / double(n - 1);
+  for (std::size_t k = 0; k < n; ++k)
+    centre[k] = radius.front() + span * k / double(n - 1);
 
   constexpr int kPanels = 1 << 14;
   const double pi = std::numbers::pi;
@@ -52,8 +56,8 @@ RodGeometry make_rod_geometry(const RodSpheres& spheres, double density) {
   g.tail_to_com =
       simpson([&](double x) { return x * pi * std::pow(r(x), 2); }, a, b, kPanels) / g.volume;
   g.mass = density * g.volume;
-  g.inertia_axis = density * simpson([&](double x) { return pi / 2 * std::pow(r(x), 4); }, a, b,
-                                     kPanels);
+  g.inertia_axis =
+      density * simpson([&](double x) { return pi / 2 * std::pow(r(x), 4); }, a, b, kPanels);
   g.inertia_perp = density * simpson(
                                  [&](double x) {
                                    const double s = r(x), d = x - g.tail_to_com;
@@ -62,8 +66,9 @@ RodGeometry make_rod_geometry(const RodSpheres& spheres, double density) {
                                  a, b, kPanels);
   g.projected_area = simpson([&](double x) { return 2 * r(x); }, a, b, kPanels);
   g.offset.resize(n);
-  for (std::size_t k = 0; k < n; ++k) g.offset[k] = centre[k] - g.tail_to_com;
+  for (std::size_t k = 0; k < n; ++k)
+    g.offset[k] = centre[k] - g.tail_to_com;
   return g;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

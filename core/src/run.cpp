@@ -1,7 +1,6 @@
 // The run loop; see run.hpp.
 #include "rodbead/run.hpp"
 
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -20,28 +19,31 @@ double seconds_since(Clock::time_point start) {
 
 // One line on the terminal, rewritten in place at most twice a second.
 class Progress {
- public:
+public:
   Progress(bool enabled, const Model& m) : enabled_(enabled), model_(m), start_(Clock::now()) {}
   void update(const State& s, std::int64_t first_step) {
-    if (!enabled_ || seconds_since(last_) < 0.5) return;
+    if (!enabled_ || seconds_since(last_) < 0.5)
+      return;
     last_ = Clock::now();
     const double wall = seconds_since(start_);
     const double rate = (s.step - first_step) / std::max(wall, 1e-9);
     const double left = (model_.duration - s.time) / model_.dt / std::max(rate, 1e-9);
-    std::fprintf(stderr, "\r  t = %.4f / %.4f s   %.3g steps/s   %.3g wall s per sim s   ETA %.0f s   ",
+    std::fprintf(stderr,
+                 "\r  t = %.4f / %.4f s   %.3g steps/s   %.3g wall s per sim s   ETA %.0f s   ",
                  s.time, model_.duration, rate, 1 / (rate * model_.dt), left);
   }
   ~Progress() {
-    if (enabled_) std::fputc('\n', stderr);
+    if (enabled_)
+      std::fputc('\n', stderr);
   }
 
- private:
+private:
   bool enabled_;
   const Model& model_;
   Clock::time_point start_, last_{};
 };
 
-}  // namespace
+} // namespace
 
 RunSummary run_simulation(const Model& m, const RunOptions& options) {
   const std::string partial = options.output + ".partial", checkpoint = options.output + ".ckpt";
@@ -53,7 +55,7 @@ RunSummary run_simulation(const Model& m, const RunOptions& options) {
                      : std::make_unique<TrajectoryWriter>(partial, m);
   const auto start = Clock::now();
   const std::int64_t first_step = sim.state().step;
-  if (!options.resume) {  // frame 0: the initial condition
+  if (!options.resume) { // frame 0: the initial condition
     writer->append(sim.state());
     sim.state().diagnostics.reset();
     frames = 1;
@@ -62,7 +64,8 @@ RunSummary run_simulation(const Model& m, const RunOptions& options) {
   Progress progress(options.progress, m);
   const std::int64_t total = m.total_frames + 1;
   while (frames < total) {
-    for (std::int64_t k = 0; k < m.steps_per_frame; ++k) sim.step();
+    for (std::int64_t k = 0; k < m.steps_per_frame; ++k)
+      sim.step();
     sim.check_health();
     writer->append(sim.state());
     sim.state().diagnostics.reset();
@@ -73,13 +76,14 @@ RunSummary run_simulation(const Model& m, const RunOptions& options) {
       writer->flush();
       write_checkpoint(checkpoint, m, sim.state(), frames);
     }
-    if (stopping && frames < total) break;
+    if (stopping && frames < total)
+      break;
   }
   summary.frames = frames;
   summary.steps = sim.state().step;
   summary.wall_seconds = seconds_since(start);
   summary.complete = frames == total;
-  writer.reset();  // closes the file
+  writer.reset(); // closes the file
   if (summary.complete) {
     std::filesystem::rename(partial, options.output);
     std::filesystem::remove(checkpoint);
@@ -87,4 +91,4 @@ RunSummary run_simulation(const Model& m, const RunOptions& options) {
   return summary;
 }
 
-}  // namespace rodbead
+} // namespace rodbead

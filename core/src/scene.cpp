@@ -18,40 +18,103 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 enum class Kind { number, integer, boolean, text, numbers, integers };
 
 struct Key {
-  const char* path;  // JSON pointer
+  const char* path; // JSON pointer
   Kind kind;
-  json fallback;     // default; null = no default (optional key)
-  double min, max;   // allowed range for numbers and array elements
-  bool min_open;     // true: min itself is not allowed
-  std::vector<std::string> choices;  // allowed strings
+  json fallback;                    // default; null = no default (optional key)
+  double min, max;                  // allowed range for numbers and array elements
+  bool min_open;                    // true: min itself is not allowed
+  std::vector<std::string> choices; // allowed strings
   const char* unit;
   const char* meaning;
 };
 
 const std::vector<Key>& schema() {
   static const std::vector<Key> keys = {
-      {"/box/L", Kind::number, 14.0, 2, 1000, false, {}, "rod lengths",
+      {"/box/L",
+       Kind::number,
+       14.0,
+       2,
+       1000,
+       false,
+       {},
+       "rod lengths",
        "side of the square box, periodic in x and y"},
-      {"/rods/count", Kind::integer, nullptr, 0, 1e7, false, {}, "1",
+      {"/rods/count",
+       Kind::integer,
+       nullptr,
+       0,
+       1e7,
+       false,
+       {},
+       "1",
        "number of rods (give count or area_fraction)"},
-      {"/rods/area_fraction", Kind::number, 0.11, 0, 0.9, false, {}, "1",
+      {"/rods/area_fraction",
+       Kind::number,
+       0.11,
+       0,
+       0.9,
+       false,
+       {},
+       "1",
        "Phi_r = N_r A_rod / area, A_rod the rod's projected area"},
-      {"/beads/count", Kind::integer, nullptr, 0, 1e8, false, {}, "1",
+      {"/beads/count",
+       Kind::integer,
+       nullptr,
+       0,
+       1e8,
+       false,
+       {},
+       "1",
        "number of beads (give count or area_fraction)"},
-      {"/beads/area_fraction", Kind::number, 0.60, 0, 0.85, false, {}, "1",
+      {"/beads/area_fraction",
+       Kind::number,
+       0.60,
+       0,
+       0.85,
+       false,
+       {},
+       "1",
        "Phi_b = N_b pi r_b^2 / area"},
       {"/rod/length", Kind::number, 4.5, 0.1, 100, false, {}, "mm", "tail end to head end"},
-      {"/rod/sphere_counts", Kind::integers, json::array({7, 3, 3}), 1, 1000, false, {}, "1",
+      {"/rod/sphere_counts",
+       Kind::integers,
+       json::array({7, 3, 3}),
+       1,
+       1000,
+       false,
+       {},
+       "1",
        "spheres per section, tail first"},
-      {"/rod/sphere_diameters", Kind::numbers, json::array({1.1, 0.88, 0.72}), 0, 100, true, {},
-       "mm", "sphere diameter of each section, tail first"},
+      {"/rod/sphere_diameters",
+       Kind::numbers,
+       json::array({1.1, 0.88, 0.72}),
+       0,
+       100,
+       true,
+       {},
+       "mm",
+       "sphere diameter of each section, tail first"},
       {"/rod/density", Kind::number, 8.7, 0, 100, true, {}, "g/cm^3", "brass"},
       {"/bead/diameter", Kind::number, 0.8, 0, 100, true, {}, "mm", "bead diameter"},
       {"/bead/density", Kind::number, 2.7, 0, 100, true, {}, "g/cm^3", "aluminium"},
-      {"/plates/gap", Kind::number, 1.2, 0, 1000, true, {}, "mm",
+      {"/plates/gap",
+       Kind::number,
+       1.2,
+       0,
+       1000,
+       true,
+       {},
+       "mm",
        "w: lid height above the base; must exceed every sphere diameter"},
       {"/plates/frequency", Kind::number, 200.0, 0, 1e5, true, {}, "Hz", "f"},
-      {"/plates/amplitude", Kind::number, 0.04, 0, 10, false, {}, "mm",
+      {"/plates/amplitude",
+       Kind::number,
+       0.04,
+       0,
+       10,
+       false,
+       {},
+       "mm",
        "a0: base at a0 cos(2 pi f t) + a0"},
       {"/plates/lid", Kind::boolean, true, 0, 0, false, {}, "", "lid present"},
       {"/gravity", Kind::number, 9810.0, 0, 1e7, false, {}, "mm/s^2", "g, along -z"},
@@ -61,36 +124,126 @@ const std::vector<Key>& schema() {
       {"/materials/rod_plate/e", Kind::number, 0.1, 0, 1, false, {}, "1", "rod-base/lid"},
       {"/materials/rod_boundary/mu", Kind::number, 0.01, 0, 100, false, {}, "1", "rod-side wall"},
       {"/materials/rod_boundary/e", Kind::number, 0.3, 0, 1, false, {}, "1", "rod-side wall"},
-      {"/materials/bead_wall/mu", Kind::number, 0.01, 0, 100, false, {}, "1",
+      {"/materials/bead_wall/mu",
+       Kind::number,
+       0.01,
+       0,
+       100,
+       false,
+       {},
+       "1",
        "bead-base, lid or side wall"},
-      {"/materials/bead_wall/e", Kind::number, 0.3, 0, 1, false, {}, "1",
+      {"/materials/bead_wall/e",
+       Kind::number,
+       0.3,
+       0,
+       1,
+       false,
+       {},
+       "1",
        "bead-base, lid or side wall"},
-      {"/noise/eps", Kind::number, 0.015, 0, 1e3, false, {}, "1/mm",
+      {"/noise/eps",
+       Kind::number,
+       0.015,
+       0,
+       1e3,
+       false,
+       {},
+       "1/mm",
        "omega_z = eps v_rel eta at each rod-plate impact"},
-      {"/noise/mode", Kind::text, "set", 0, 0, false, {"set", "add"}, "",
+      {"/noise/mode",
+       Kind::text,
+       "set",
+       0,
+       0,
+       false,
+       {"set", "add"},
+       "",
        "the kick sets omega_z or is added to it"},
-      {"/boundary/type", Kind::text, "none", 0, 0, false, {"none", "circle", "annulus"}, "",
+      {"/boundary/type",
+       Kind::text,
+       "none",
+       0,
+       0,
+       false,
+       {"none", "circle", "annulus"},
+       "",
        "lateral boundary; none = periodic box"},
-      {"/boundary/outer_diameter", Kind::number, nullptr, 0, 1e5, true, {}, "mm",
+      {"/boundary/outer_diameter",
+       Kind::number,
+       nullptr,
+       0,
+       1e5,
+       true,
+       {},
+       "mm",
        "circle/annulus outer wall (default: the box side)"},
-      {"/boundary/inner_diameter", Kind::number, 50.0, 0, 1e5, true, {}, "mm",
+      {"/boundary/inner_diameter",
+       Kind::number,
+       50.0,
+       0,
+       1e5,
+       true,
+       {},
+       "mm",
        "annulus inner disk (the experiment's 5 cm)"},
-      {"/initial/type", Kind::text, "random", 0, 0, false, {"random", "aligned"}, "",
+      {"/initial/type",
+       Kind::text,
+       "random",
+       0,
+       0,
+       false,
+       {"random", "aligned"},
+       "",
        "random isotropic non-overlapping, or every rod along +x; all at rest"},
       {"/time/dt", Kind::number, 5e-6, 0, 1e-4, true, {}, "s", "time step (docs/ACCURACY.md)"},
       {"/time/duration", Kind::number, 1.0, 0, 1e7, true, {}, "s", "simulated time"},
-      {"/time/output_interval", Kind::number, 0.01, 0, 1e7, true, {}, "s",
+      {"/time/output_interval",
+       Kind::number,
+       0.01,
+       0,
+       1e7,
+       true,
+       {},
+       "s",
        "time between frames; a multiple of dt"},
-      {"/solver/max_sweeps", Kind::integer, 50, 1, 1e5, false, {}, "1",
+      {"/solver/max_sweeps",
+       Kind::integer,
+       50,
+       1,
+       1e5,
+       false,
+       {},
+       "1",
        "cap on Gauss-Seidel sweeps per phase per step"},
-      {"/solver/position_sweeps", Kind::integer, 20, 0, 1000, false, {}, "1",
+      {"/solver/position_sweeps",
+       Kind::integer,
+       20,
+       0,
+       1000,
+       false,
+       {},
+       "1",
        "cap on overlap-projection sweeps per step"},
-      {"/solver/velocity_tolerance", Kind::number, 1e-6, 0, 10, true, {}, "mm/s",
+      {"/solver/velocity_tolerance",
+       Kind::number,
+       1e-6,
+       0,
+       10,
+       true,
+       {},
+       "mm/s",
        "a contact approaching slower than this counts as resolved"},
-      {"/solver/restitution_threshold", Kind::number, nullptr, 0, 50, false, {}, "mm/s",
+      {"/solver/restitution_threshold",
+       Kind::number,
+       nullptr,
+       0,
+       50,
+       false,
+       {},
+       "mm/s",
        "impacts slower than this are perfectly inelastic (default: 2 (1+Gamma) g dt)"},
-      {"/solver/neighbour_skin", Kind::number, 0.2, 0, 10, true, {}, "mm",
-       "Verlet-list skin"},
+      {"/solver/neighbour_skin", Kind::number, 0.2, 0, 10, true, {}, "mm", "Verlet-list skin"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;
@@ -98,13 +251,15 @@ const std::vector<Key>& schema() {
 
 const Key* find_key(const std::string& path) {
   for (const auto& key : schema())
-    if (path == key.path) return &key;
+    if (path == key.path)
+      return &key;
   return nullptr;
 }
 
 bool has_prefix(const std::string& path) {
   for (const auto& key : schema())
-    if (std::string(key.path).rfind(path + "/", 0) == 0) return true;
+    if (std::string(key.path).rfind(path + "/", 0) == 0)
+      return true;
   return false;
 }
 
@@ -112,24 +267,29 @@ std::string range_text(const Key& key) {
   std::ostringstream out;
   if (!key.choices.empty()) {
     out << "one of";
-    for (const auto& c : key.choices) out << " \"" << c << "\"";
+    for (const auto& c : key.choices)
+      out << " \"" << c << "\"";
     return out.str();
   }
-  if (key.kind == Kind::boolean) return "true or false";
+  if (key.kind == Kind::boolean)
+    return "true or false";
   out << (key.min_open ? "(" : "[") << key.min << ", " << key.max << "]";
-  if (*key.unit) out << " " << key.unit;
+  if (*key.unit)
+    out << " " << key.unit;
   return out.str();
 }
 
-[[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& what) {
+[[noreturn]] void fail(const std::string& source, const std::string& path,
+                       const std::string& what) {
   throw SceneError(source + ": " + path + ": " + what);
 }
 
-void check_number(const std::string& source, const std::string& path, const Key& key,
-                  const json& v, bool integer) {
+void check_number(const std::string& source, const std::string& path, const Key& key, const json& v,
+                  bool integer) {
   if (!v.is_number() || (integer && !v.is_number_integer()))
-    fail(source, path, std::string("expected ") + (integer ? "an integer" : "a number") +
-                           ", got " + v.dump() + "; allowed " + range_text(key));
+    fail(source, path,
+         std::string("expected ") + (integer ? "an integer" : "a number") + ", got " + v.dump() +
+             "; allowed " + range_text(key));
   const double x = v.get<double>();
   const bool low = key.min_open ? x <= key.min : x < key.min;
   if (!std::isfinite(x) || low || x > key.max)
@@ -139,19 +299,25 @@ void check_number(const std::string& source, const std::string& path, const Key&
 void check_value(const std::string& source, const std::string& path, const Key& key,
                  const json& v) {
   switch (key.kind) {
-  case Kind::number: return check_number(source, path, key, v, false);
-  case Kind::integer: return check_number(source, path, key, v, true);
+  case Kind::number:
+    return check_number(source, path, key, v, false);
+  case Kind::integer:
+    return check_number(source, path, key, v, true);
   case Kind::boolean:
-    if (!v.is_boolean()) fail(source, path, "expected true or false, got " + v.dump());
+    if (!v.is_boolean())
+      fail(source, path, "expected true or false, got " + v.dump());
     return;
   case Kind::text:
-    if (!v.is_string()) fail(source, path, "expected a string, got " + v.dump());
+    if (!v.is_string())
+      fail(source, path, "expected a string, got " + v.dump());
     for (const auto& c : key.choices)
-      if (v.get<std::string>() == c) return;
+      if (v.get<std::string>() == c)
+        return;
     fail(source, path, v.dump() + " is not allowed; allowed " + range_text(key));
   case Kind::numbers:
   case Kind::integers:
-    if (!v.is_array() || v.empty()) fail(source, path, "expected a non-empty array, got " + v.dump());
+    if (!v.is_array() || v.empty())
+      fail(source, path, "expected a non-empty array, got " + v.dump());
     for (std::size_t i = 0; i < v.size(); ++i)
       check_number(source, path + "/" + std::to_string(i), key, v[i], key.kind == Kind::integers);
   }
@@ -159,7 +325,8 @@ void check_value(const std::string& source, const std::string& path, const Key& 
 
 // Walks the user's JSON: every leaf must be a schema key of the right type and range.
 void check_tree(const std::string& source, const json& node, const std::string& path) {
-  if (!node.is_object()) fail(source, path.empty() ? "/" : path, "expected an object");
+  if (!node.is_object())
+    fail(source, path.empty() ? "/" : path, "expected an object");
   for (const auto& [name, value] : node.items()) {
     const std::string child = path + "/" + name;
     if (const Key* key = find_key(child)) {
@@ -176,13 +343,15 @@ json with_defaults(const json& user) {
   json full = user;
   for (const auto& key : schema()) {
     const json::json_pointer ptr(key.path);
-    if (!full.contains(ptr) && !key.fallback.is_null()) full[ptr] = key.fallback;
+    if (!full.contains(ptr) && !key.fallback.is_null())
+      full[ptr] = key.fallback;
   }
   // count and area_fraction are alternatives: an explicit count wins over the default fraction.
   for (const char* species : {"/rods", "/beads"}) {
     const json::json_pointer count(std::string(species) + "/count");
     const json::json_pointer fraction(std::string(species) + "/area_fraction");
-    if (user.contains(count)) full[json::json_pointer(species)].erase("area_fraction");
+    if (user.contains(count))
+      full[json::json_pointer(species)].erase("area_fraction");
     (void)fraction;
   }
   return full;
@@ -201,9 +370,9 @@ RodSpheres rod_spheres(const json& scene, const std::string& source) {
   const auto counts = scene.at("rod").at("sphere_counts").get<std::vector<int>>();
   const auto diameters = scene.at("rod").at("sphere_diameters").get<std::vector<double>>();
   if (counts.size() != diameters.size())
-    fail(source, "/rod/sphere_counts", "has " + std::to_string(counts.size()) +
-                                           " sections but /rod/sphere_diameters has " +
-                                           std::to_string(diameters.size()));
+    fail(source, "/rod/sphere_counts",
+         "has " + std::to_string(counts.size()) + " sections but /rod/sphere_diameters has " +
+             std::to_string(diameters.size()));
   RodSpheres spheres{num(scene, "/rod/length"), {}};
   for (std::size_t s = 0; s < counts.size(); ++s)
     spheres.radius.insert(spheres.radius.end(), counts[s], diameters[s] / 2);
@@ -218,8 +387,10 @@ RodSpheres rod_spheres(const json& scene, const std::string& source) {
 double domain_area(const Model& m) {
   const double pi = std::numbers::pi;
   switch (m.boundary) {
-  case LateralBoundary::none: return m.box_length * m.box_length;
-  case LateralBoundary::circle: return pi * m.boundary_outer_radius * m.boundary_outer_radius;
+  case LateralBoundary::none:
+    return m.box_length * m.box_length;
+  case LateralBoundary::circle:
+    return pi * m.boundary_outer_radius * m.boundary_outer_radius;
   case LateralBoundary::annulus:
     return pi * (m.boundary_outer_radius * m.boundary_outer_radius -
                  m.boundary_inner_radius * m.boundary_inner_radius);
@@ -227,10 +398,10 @@ double domain_area(const Model& m) {
   return 0;
 }
 
-std::size_t species_count(const json& scene, const char* species, double area_each,
-                          double domain) {
+std::size_t species_count(const json& scene, const char* species, double area_each, double domain) {
   const json& node = scene.at(species);
-  if (node.contains("count")) return node.at("count").get<std::size_t>();
+  if (node.contains("count"))
+    return node.at("count").get<std::size_t>();
   return std::size_t(std::llround(node.at("area_fraction").get<double>() * domain / area_each));
 }
 
@@ -243,8 +414,8 @@ void set_geometry(Model& m, const json& scene, const std::string& source) {
   m.lid = scene.at("plates").at("lid").get<bool>();
   m.gravity = num(scene, "/gravity");
   m.bead_radius = num(scene, "/bead/diameter") / 2;
-  m.bead_mass = num(scene, "/bead/density") * 4.0 / 3.0 * std::numbers::pi *
-                std::pow(m.bead_radius, 3);
+  m.bead_mass =
+      num(scene, "/bead/density") * 4.0 / 3.0 * std::numbers::pi * std::pow(m.bead_radius, 3);
   m.bead_inertia = 0.4 * m.bead_mass * m.bead_radius * m.bead_radius;
 }
 
@@ -287,8 +458,9 @@ void set_species(Model& m, const json& scene, const std::string& source) {
          std::to_string(m.gap) + " mm is not larger than the largest sphere diameter " +
              std::to_string(largest) + " mm");
   if (m.periodic() && m.box_length < 3 * (m.rod.length + 1))
-    fail(source, "/box/L", "box too small for the periodic neighbour search; allowed >= " +
-                               std::to_string(3 * (m.rod.length + 1) / m.rod.length));
+    fail(source, "/box/L",
+         "box too small for the periodic neighbour search; allowed >= " +
+             std::to_string(3 * (m.rod.length + 1) / m.rod.length));
 }
 
 void set_stepping(Model& m, const json& scene, const std::string& source) {
@@ -315,7 +487,7 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
                                 : 2 * (m.gravity + m.amplitude * m.omega() * m.omega()) * m.dt;
 }
 
-}  // namespace
+} // namespace
 
 void apply_overrides(json& scene, const std::vector<std::string>& overrides) {
   for (const auto& item : overrides) {
@@ -324,10 +496,12 @@ void apply_overrides(json& scene, const std::vector<std::string>& overrides) {
       throw SceneError("--set " + item + ": expected dotted.key=value");
     std::string path = "/" + item.substr(0, eq);
     for (auto& c : path)
-      if (c == '.') c = '/';
+      if (c == '.')
+        c = '/';
     const std::string text = item.substr(eq + 1);
     json value = json::parse(text, nullptr, false);
-    if (value.is_discarded()) value = text;
+    if (value.is_discarded())
+      value = text;
     scene[json::json_pointer(path)] = value;
   }
 }
@@ -359,9 +533,11 @@ Model build_model(const json& scene, const std::string& source) {
 
 Model load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
-  if (!in) throw SceneError(path + ": cannot open scene file");
+  if (!in)
+    throw SceneError(path + ": cannot open scene file");
   json scene = json::parse(in, nullptr, false);
-  if (scene.is_discarded()) throw SceneError(path + ": not valid JSON");
+  if (scene.is_discarded())
+    throw SceneError(path + ": not valid JSON");
   try {
     apply_overrides(scene, overrides);
   } catch (const json::exception& e) {
@@ -377,12 +553,13 @@ std::string scene_schema_markdown() {
   for (const auto& key : schema()) {
     std::string path = std::string(key.path).substr(1);
     for (auto& c : path)
-      if (c == '/') c = '.';
+      if (c == '/')
+        c = '.';
     out << "| `" << path << "` | " << kinds[int(key.kind)] << " | "
-        << (key.fallback.is_null() ? "-" : key.fallback.dump()) << " | " << range_text(key)
-        << " | " << key.unit << " | " << key.meaning << " |\n";
+        << (key.fallback.is_null() ? "-" : key.fallback.dump()) << " | " << range_text(key) << " | "
+        << key.unit << " | " << key.meaning << " |\n";
   }
   return out.str();
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -34,13 +34,14 @@ inline void move_to(Spheres& s, std::size_t i, double x, double y, double z, dou
   const double dx = x - c.x, dy = y - c.y, dz = z - c.z;
   step2 = std::max(step2, dx * dx + dy * dy + dz * dz);
   c.x = x, c.y = y, c.z = z;
-  if (!measure_anchor || s.anchor.empty()) return;
+  if (!measure_anchor || s.anchor.empty())
+    return;
   const SphereCentre& a = s.anchor[i];
   const double ax = x - a.x, ay = y - a.y, az = z - a.z;
   anchor2 = std::max(anchor2, ax * ax + ay * ay + az * az);
 }
 
-}  // namespace
+} // namespace
 
 void update_spheres(const Model& model, const State& state, Spheres& spheres) {
   const std::size_t per_rod = spheres.per_rod;
@@ -65,7 +66,8 @@ void update_spheres(const Model& model, const State& state, Spheres& spheres) {
   spheres.max_step_move = std::sqrt(step2);
   spheres.anchor_bound += spheres.max_step_move;
   spheres.max_anchor_move = measure_anchor ? std::sqrt(anchor2) : 0.0;
-  if (measure_anchor) spheres.anchor_bound = spheres.max_anchor_move;  // tighten to the exact value
+  if (measure_anchor)
+    spheres.anchor_bound = spheres.max_anchor_move; // tighten to the exact value
 }
 
-}  // namespace rodbead
+} // namespace rodbead

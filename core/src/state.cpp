@@ -17,4 +17,4 @@ void BeadState::resize(std::size_t n) {
   angular_velocity.assign(n, Vec3::Zero());
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -35,13 +35,13 @@ struct Workspace {
 namespace {
 
 class StageTimer {
- public:
+public:
   explicit StageTimer(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
   ~StageTimer() {
     sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
 
- private:
+private:
   double& sink_;
   std::chrono::steady_clock::time_point start_;
 };
@@ -51,7 +51,7 @@ void init_workspace(const Model& m, Workspace& ws) {
   init_neighbour_list(m, ws.neighbours);
 }
 
-}  // namespace
+} // namespace
 
 Simulator::Simulator(Model model) : Simulator(model, make_initial_state(model)) {}
 
@@ -69,11 +69,13 @@ void Simulator::step() {
   Workspace& ws = *ws_;
   {
     StageTimer t(times_.free_flight);
-    if (m.rod_count) free_flight_rods(m, s.rods, m.dt), s.work.rod_flights += m.rod_count;
-    if (m.bead_count) free_flight_beads(m, s.beads, m.dt), s.work.bead_flights += m.bead_count;
+    if (m.rod_count)
+      free_flight_rods(m, s.rods, m.dt), s.work.rod_flights += m.rod_count;
+    if (m.bead_count)
+      free_flight_beads(m, s.beads, m.dt), s.work.bead_flights += m.bead_count;
   }
   s.step += 1;
-  s.time = s.step * m.dt;  // no accumulated round-off in the plate phase
+  s.time = s.step * m.dt; // no accumulated round-off in the plate phase
   const double base_z = m.base_height(s.time), lid_z = base_z + m.gap;
   {
     StageTimer t(times_.spheres);
@@ -81,7 +83,8 @@ void Simulator::step() {
   }
   {
     StageTimer t(times_.neighbours);
-    if (refresh_neighbour_list(ws.spheres, ws.neighbours)) ++s.work.neighbour_rebuilds;
+    if (refresh_neighbour_list(ws.spheres, ws.neighbours))
+      ++s.work.neighbour_rebuilds;
   }
   ContactCounts counts;
   {
@@ -106,7 +109,8 @@ void Simulator::step() {
     double overlap;
     {
       StageTimer t(times_.projection);
-      overlap = project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps, ws.projection);
+      overlap =
+          project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps, ws.projection);
     }
     Diagnostics& d = s.diagnostics;
     d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
@@ -121,7 +125,9 @@ void Simulator::step() {
 
 namespace {
 
-template <class V> bool finite(const V& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+template <class V> bool finite(const V& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 [[noreturn]] void stop(const State& s, const std::string& what) {
   std::ostringstream out;
@@ -129,20 +135,21 @@ template <class V> bool finite(const V& v) { return std::isfinite(v.x()) && std:
   throw NumericalError(out.str());
 }
 
-}  // namespace
+} // namespace
 
 void Simulator::check_health() const {
   const Model& m = model_;
   const State& s = state_;
   const double base_z = m.base_height(s.time), lid_z = base_z + m.gap;
   const double smallest = m.rod_count ? m.rod.radius.back() : m.bead_radius;
-  const double speed_limit = 0.1 * smallest / m.dt;  // a tenth of the smallest radius per step
+  const double speed_limit = 0.1 * smallest / m.dt; // a tenth of the smallest radius per step
   auto check_body = [&](const char* kind, std::size_t i, const Vec3& x, const Vec3& v, double r) {
     if (!finite(x) || !finite(v))
       stop(s, std::string("non-finite position or velocity of ") + kind + " " + std::to_string(i));
     if (v.norm() > speed_limit)
       stop(s, std::string(kind) + " " + std::to_string(i) + " moves at " +
-                  std::to_string(v.norm()) + " mm/s, over a tenth of the smallest radius per "
+                  std::to_string(v.norm()) +
+                  " mm/s, over a tenth of the smallest radius per "
                   "step: the time step is too large, reduce /time/dt");
     if (x.z() < base_z - r || (m.lid && x.z() > lid_z + r))
       stop(s, std::string(kind) + " " + std::to_string(i) + " left the gap between the plates");
@@ -153,4 +160,4 @@ void Simulator::check_health() const {
     check_body("bead", b, s.beads.position[b], s.beads.velocity[b], m.bead_radius);
 }
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -14,21 +14,30 @@ double polar_order(const RodState& rods, double* mean_x, double* mean_y) {
   double sx = 0, sy = 0;
   for (const Vec3& a : rods.axis) {
     const double norm = std::hypot(a.x(), a.y());
-    if (norm > 0) sx += a.x() / norm, sy += a.y() / norm;
+    if (norm > 0)
+      sx += a.x() / norm, sy += a.y() / norm;
   }
   const double n = rods.size() ? double(rods.size()) : 1.0;
-  if (mean_x) *mean_x = sx / n;
-  if (mean_y) *mean_y = sy / n;
+  if (mean_x)
+    *mean_x = sx / n;
+  if (mean_y)
+    *mean_y = sy / n;
   return std::hypot(sx, sy) / n;
 }
 
 namespace {
 
-constexpr int kCompression = 1;  // deflate level: fast, and most of the gain
-const char* kDiagnostics[] = {"max_overlap_over_diameter", "unresolved_contacts", "solver_iterations",
-                              "contacts", "energy_clamps", "kinetic_energy_rods",
-                              "kinetic_energy_beads", "rotational_energy_rods",
-                              "rotational_energy_beads", "nan_count"};
+constexpr int kCompression = 1; // deflate level: fast, and most of the gain
+const char* kDiagnostics[] = {"max_overlap_over_diameter",
+                              "unresolved_contacts",
+                              "solver_iterations",
+                              "contacts",
+                              "energy_clamps",
+                              "kinetic_energy_rods",
+                              "kinetic_energy_beads",
+                              "rotational_energy_rods",
+                              "rotational_energy_beads",
+                              "nan_count"};
 
 using h5::Handle;
 using h5::Series;
@@ -46,12 +55,12 @@ void link(hid_t file, const std::string& target, const std::string& where) {
 }
 
 // position/{step,time,value}; the other elements' step and time are hard links to these.
-void create_species(hid_t file, const std::string& group, std::size_t n, bool rods,
-                    bool periodic, SpeciesSeries& s) {
+void create_species(hid_t file, const std::string& group, std::size_t n, bool rods, bool periodic,
+                    SpeciesSeries& s) {
   Handle g = h5::create_group(file, group);
   Handle box = h5::create_group(g, "box");
   h5::write_attribute(box, "dimension", std::int64_t(3));
-  const std::string side = periodic ? "periodic" : "none";  // none inside a lateral wall
+  const std::string side = periodic ? "periodic" : "none"; // none inside a lateral wall
   h5::write_attribute(box, "boundary", std::vector<std::string>{side, side, "none"});
   h5::create_group(g, "position");
   s.step = Series::create<std::int64_t>(file, group + "/position/step", {}, "", kCompression);
@@ -68,7 +77,8 @@ void create_species(hid_t file, const std::string& group, std::size_t n, bool ro
   };
   s.image = timed("image", std::int32_t{}, {N, 3}, "");
   s.velocity = timed("velocity", double{}, {N, 3}, "mm s-1");
-  if (rods) s.orientation = timed("orientation", double{}, {N, 3}, "1");
+  if (rods)
+    s.orientation = timed("orientation", double{}, {N, 3}, "1");
   s.angular_velocity = timed("angular_velocity", double{}, {N, 3}, "rad s-1");
   s.edges = timed("box/edges", double{}, {3}, "mm");
 }
@@ -79,12 +89,13 @@ void open_species(hid_t file, const std::string& group, bool rods, SpeciesSeries
   s.position = Series::open<double>(file, group + "/position/value");
   s.image = Series::open<std::int32_t>(file, group + "/image/value");
   s.velocity = Series::open<double>(file, group + "/velocity/value");
-  if (rods) s.orientation = Series::open<double>(file, group + "/orientation/value");
+  if (rods)
+    s.orientation = Series::open<double>(file, group + "/orientation/value");
   s.angular_velocity = Series::open<double>(file, group + "/angular_velocity/value");
   s.edges = Series::open<double>(file, group + "/box/edges/value");
 }
 
-}  // namespace
+} // namespace
 
 struct TrajectoryWriter::Impl {
   const Model& model;
@@ -94,7 +105,8 @@ struct TrajectoryWriter::Impl {
   Series obs_step, obs_time, plate_height, polar_order, polar_vector;
   std::map<std::string, Series> diagnostics;
   std::int64_t frames = 0;
-  explicit Impl(const Model& m) : model(m), has_rods(m.rod_count > 0), has_beads(m.bead_count > 0) {}
+  explicit Impl(const Model& m)
+      : model(m), has_rods(m.rod_count > 0), has_beads(m.bead_count > 0) {}
 };
 
 namespace {
@@ -128,19 +140,23 @@ void write_static_species(hid_t file, const std::string& group, std::int64_t fir
                           std::size_t n, std::int32_t species, double mass, double radius) {
   Handle g = h5::open_group(file, group);
   std::vector<std::int64_t> ids(n);
-  for (std::size_t i = 0; i < n; ++i) ids[i] = first_id + std::int64_t(i);
+  for (std::size_t i = 0; i < n; ++i)
+    ids[i] = first_id + std::int64_t(i);
   h5::write_array(g, "id", ids);
   h5::write_array(g, "species", std::vector<std::int32_t>(n, species));
   h5::write_array(g, "mass", std::vector<double>(n, mass), "mg");
-  if (radius > 0) h5::write_array(g, "radius", std::vector<double>(n, radius), "mm");
+  if (radius > 0)
+    h5::write_array(g, "radius", std::vector<double>(n, radius), "mm");
 }
 
 void create_observables(hid_t file, TrajectoryWriter::Impl& w) {
   Handle obs = h5::create_group(file, "observables");
   h5::create_group(obs, "plate_height");
-  w.obs_step = Series::create<std::int64_t>(file, "observables/plate_height/step", {}, "", kCompression);
+  w.obs_step =
+      Series::create<std::int64_t>(file, "observables/plate_height/step", {}, "", kCompression);
   w.obs_time = Series::create<double>(file, "observables/plate_height/time", {}, "s", kCompression);
-  w.plate_height = Series::create<double>(file, "observables/plate_height/value", {}, "mm", kCompression);
+  w.plate_height =
+      Series::create<double>(file, "observables/plate_height/value", {}, "mm", kCompression);
   auto element = [&](const std::string& name, std::vector<hsize_t> row, const std::string& unit) {
     h5::create_group(file, "observables/" + name);
     link(file, "observables/plate_height/step", "observables/" + name + "/step");
@@ -165,7 +181,8 @@ void open_observables(hid_t file, TrajectoryWriter::Impl& w) {
     w.polar_vector = Series::open<double>(file, "observables/polar_vector/value");
   }
   for (const char* name : kDiagnostics)
-    w.diagnostics[name] = Series::open<double>(file, std::string("observables/diagnostics/") + name + "/value");
+    w.diagnostics[name] =
+        Series::open<double>(file, std::string("observables/diagnostics/") + name + "/value");
 }
 
 void append_species(const Model& m, const State& s, const std::vector<Vec3>& position,
@@ -189,11 +206,13 @@ void append_species(const Model& m, const State& s, const std::vector<Vec3>& pos
   out.image.append(out.image_buffer.data());
   auto put = [&](const std::vector<Vec3>& v, Series& series) {
     for (std::size_t i = 0; i < n; ++i)
-      for (int d = 0; d < 3; ++d) out.vec_buffer[3 * i + d] = v[i][d];
+      for (int d = 0; d < 3; ++d)
+        out.vec_buffer[3 * i + d] = v[i][d];
     series.append(out.vec_buffer.data());
   };
   put(velocity, out.velocity);
-  if (orientation) put(*orientation, out.orientation);
+  if (orientation)
+    put(*orientation, out.orientation);
   put(angular_velocity, out.angular_velocity);
   const double edges[3] = {box, box, m.gap};
   out.edges.append(edges);
@@ -226,17 +245,19 @@ Energies bead_energies(const Model& m, const BeadState& b) {
 
 template <class V> std::size_t count_nonfinite(const std::vector<V>& values) {
   std::size_t bad = 0;
-  for (const auto& v : values) bad += !v.allFinite();
+  for (const auto& v : values)
+    bad += !v.allFinite();
   return bad;
 }
 
 std::map<std::string, double> diagnostics_of(const Model& m, const State& s) {
   const Diagnostics& d = s.diagnostics;
   const Energies rods = rod_energies(m, s.rods), beads = bead_energies(m, s.beads);
-  const double nan = double(count_nonfinite(s.rods.position) + count_nonfinite(s.rods.velocity) +
-                            count_nonfinite(s.rods.angular_velocity) + count_nonfinite(s.rods.axis) +
-                            count_nonfinite(s.beads.position) + count_nonfinite(s.beads.velocity) +
-                            count_nonfinite(s.beads.angular_velocity));
+  const double nan =
+      double(count_nonfinite(s.rods.position) + count_nonfinite(s.rods.velocity) +
+             count_nonfinite(s.rods.angular_velocity) + count_nonfinite(s.rods.axis) +
+             count_nonfinite(s.beads.position) + count_nonfinite(s.beads.velocity) +
+             count_nonfinite(s.beads.angular_velocity));
   return {{"max_overlap_over_diameter", d.max_overlap_over_diameter},
           {"unresolved_contacts", double(d.unresolved_contacts)},
           {"solver_iterations", double(d.max_solver_sweeps)},
@@ -249,7 +270,7 @@ std::map<std::string, double> diagnostics_of(const Model& m, const State& s) {
           {"nan_count", nan}};
 }
 
-}  // namespace
+} // namespace
 
 TrajectoryWriter::TrajectoryWriter(const std::string& path, const Model& m)
     : impl_(std::make_unique<Impl>(m)) {
@@ -273,17 +294,21 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Model& m, std:
     : impl_(std::make_unique<Impl>(m)) {
   impl_->file = h5::open_file(path, true);
   const hid_t f = impl_->file;
-  if (impl_->has_rods) open_species(f, "particles/rods", true, impl_->rods);
-  if (impl_->has_beads) open_species(f, "particles/beads", false, impl_->beads);
+  if (impl_->has_rods)
+    open_species(f, "particles/rods", true, impl_->rods);
+  if (impl_->has_beads)
+    open_species(f, "particles/beads", false, impl_->beads);
   open_observables(f, *impl_);
   if (std::int64_t(impl_->obs_step.frames()) < frames)
     throw h5::Error(path + " has fewer frames than its checkpoint");
   for (SpeciesSeries* s : {&impl_->rods, &impl_->beads}) {
-    if ((s == &impl_->rods && !impl_->has_rods) || (s == &impl_->beads && !impl_->has_beads)) continue;
+    if ((s == &impl_->rods && !impl_->has_rods) || (s == &impl_->beads && !impl_->has_beads))
+      continue;
     for (Series* series : {&s->step, &s->time, &s->position, &s->image, &s->velocity,
                            &s->angular_velocity, &s->edges})
       series->truncate(hsize_t(frames));
-    if (s == &impl_->rods) s->orientation.truncate(hsize_t(frames));
+    if (s == &impl_->rods)
+      s->orientation.truncate(hsize_t(frames));
   }
   for (Series* series : {&impl_->obs_step, &impl_->obs_time, &impl_->plate_height})
     series->truncate(hsize_t(frames));
@@ -291,7 +316,8 @@ TrajectoryWriter::TrajectoryWriter(const std::string& path, const Model& m, std:
     impl_->polar_order.truncate(hsize_t(frames));
     impl_->polar_vector.truncate(hsize_t(frames));
   }
-  for (auto& [name, series] : impl_->diagnostics) series.truncate(hsize_t(frames));
+  for (auto& [name, series] : impl_->diagnostics)
+    series.truncate(hsize_t(frames));
   impl_->frames = frames;
 }
 
@@ -316,12 +342,17 @@ void TrajectoryWriter::append(const State& s) {
     w.polar_order.append(&p);
     w.polar_vector.append(mean);
   }
-  for (const auto& [name, value] : diagnostics_of(m, s)) w.diagnostics.at(name).append(&value);
+  for (const auto& [name, value] : diagnostics_of(m, s))
+    w.diagnostics.at(name).append(&value);
   ++w.frames;
 }
 
-std::int64_t TrajectoryWriter::frames() const { return impl_->frames; }
+std::int64_t TrajectoryWriter::frames() const {
+  return impl_->frames;
+}
 
-void TrajectoryWriter::flush() { H5Fflush(impl_->file, H5F_SCOPE_GLOBAL); }
+void TrajectoryWriter::flush() {
+  H5Fflush(impl_->file, H5F_SCOPE_GLOBAL);
+}
 
-}  // namespace rodbead
+} // namespace rodbead

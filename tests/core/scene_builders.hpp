@@ -12,10 +12,11 @@ namespace rodbead::testing {
 // A model with the paper's defaults, no particles unless `patch` asks for them, patched by
 // `patch` (a JSON object merged key by key).
 inline Model model_with(const nlohmann::json& patch) {
-  nlohmann::json scene = {{"rods", {{"count", 0}}}, {"beads", {{"count", 0}}},
+  nlohmann::json scene = {{"rods", {{"count", 0}}},
+                          {"beads", {{"count", 0}}},
                           {"time", {{"duration", 0.01}, {"output_interval", 0.01}}}};
   scene.merge_patch(patch);
-  for (const char* species : {"rods", "beads"})  // a patched area fraction replaces the count
+  for (const char* species : {"rods", "beads"}) // a patched area fraction replaces the count
     if (patch.contains(species) && patch[species].contains("area_fraction"))
       scene[species].erase("count");
   return build_model(scene, "test scene");
@@ -54,4 +55,4 @@ inline double kinetic_energy(const Model& m, const State& s, double frame_vz = 0
   return bead_energy(m, s, frame_vz) + rod_energy(m, s, frame_vz);
 }
 
-}  // namespace rodbead::testing
+} // namespace rodbead::testing

@@ -34,12 +34,13 @@ std::string slurp(const fs::path& path) {
 
 std::string quote(const std::string& s) {
   std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (char c : s)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
 class Cli : public ::testing::Test {
- protected:
+protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
@@ -85,7 +86,8 @@ class Cli : public ::testing::Test {
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(dir_)) {
       const std::string name = entry.path().filename().string();
-      if (entry.path().extension() != ".json") names.push_back(name);
+      if (entry.path().extension() != ".json")
+        names.push_back(name);
     }
     return names;
   }
@@ -108,7 +110,7 @@ class Cli : public ::testing::Test {
   fs::path dir_;
 };
 
-}  // namespace
+} // namespace
 
 TEST_F(Cli, BadScenesExitTwoNameTheProblemAndWriteNothing) {
   json s;
@@ -159,11 +161,11 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   Result r = run("simulate good.json -o out.h5 --frobnicate");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--frobnicate"), std::string::npos) << r.err;
-  r = run("simulate good.json");  // no -o
+  r = run("simulate good.json"); // no -o
   EXPECT_EQ(r.code, 2);
-  r = run("simulate -o out.h5");  // no scene
+  r = run("simulate -o out.h5"); // no scene
   EXPECT_EQ(r.code, 2);
-  r = run("simulate good.json -o");  // -o without its value
+  r = run("simulate good.json -o"); // -o without its value
   EXPECT_EQ(r.code, 2);
   r = run("no-such-verb");
   EXPECT_EQ(r.code, 2);
@@ -210,7 +212,7 @@ TEST_F(Cli, BuildInfoIsJsonWithIdentity) {
   ASSERT_FALSE(info.is_discarded()) << r.out;
   ASSERT_TRUE(info.contains("identity")) << r.out;
   EXPECT_TRUE(info["identity"].is_string());
-  EXPECT_EQ(info["identity"].get<std::string>().size(), 64u) << r.out;  // sha256 hex
+  EXPECT_EQ(info["identity"].get<std::string>().size(), 64u) << r.out; // sha256 hex
 }
 
 TEST_F(Cli, CheckValidatesAndWritesNothing) {

@@ -49,7 +49,7 @@ State bead_pair(const Model& m, const Vec3& v) {
   return s;
 }
 
-Vec3 contact_velocity(const Model& m, const State& s) {  // of bead 1 relative to bead 0, at contact
+Vec3 contact_velocity(const Model& m, const State& s) { // of bead 1 relative to bead 0, at contact
   const Vec3 n(1, 0, 0), r0 = m.bead_radius * n, r1 = -m.bead_radius * n;
   return (s.beads.velocity[1] + s.beads.angular_velocity[1].cross(r1)) -
          (s.beads.velocity[0] + s.beads.angular_velocity[0].cross(r0));
@@ -67,7 +67,7 @@ Vec3 angular_momentum(const Model& m, const State& s) {
   return l;
 }
 
-}  // namespace
+} // namespace
 
 TEST(ContactSolver, HeadOnRestitutionAndMomentum) {
   for (double e : {0.0, 0.3, 1.0}) {
@@ -88,7 +88,7 @@ TEST(ContactSolver, HeadOnRestitutionAndMomentum) {
 TEST(ContactSolver, CoulombStickSlipThresholdOfASpherePair) {
   // Walton: equal solid spheres, m_t = (2/7) m*; stick iff |g_t| <= (7/2) mu (1 + e) |g_n|.
   const double mu = 0.05, e = 0.3, gn = 40;
-  const double threshold = 3.5 * mu * (1 + e) * gn;  // 9.1 mm/s
+  const double threshold = 3.5 * mu * (1 + e) * gn; // 9.1 mm/s
   for (double factor : {0.5, 0.99, 1.01, 2.0, 5.0}) {
     const Model m = two_beads(mu, e);
     const double gt = factor * threshold;
@@ -105,8 +105,8 @@ TEST(ContactSolver, CoulombStickSlipThresholdOfASpherePair) {
     EXPECT_NEAR((momentum(m, s) - p0).norm(), 0, 1e-12 * p0.norm());
     EXPECT_NEAR((angular_momentum(m, s) - l0).norm(), 0, 1e-11 * l0.norm());
     const double m_star = 0.5 * m.bead_mass, m_t = 2.0 / 7 * m_star;
-    const double loss = 0.5 * m_star * (1 - e * e) * gn * gn +
-                        0.5 * m_t * (gt * gt - expected_gt * expected_gt);
+    const double loss =
+        0.5 * m_star * (1 - e * e) * gn * gn + 0.5 * m_t * (gt * gt - expected_gt * expected_gt);
     EXPECT_NEAR(e0 - kinetic_energy(m, s), loss, 1e-9 * e0);
   }
 }
@@ -129,13 +129,13 @@ Vec3 random_unit(std::mt19937_64& rng) {
 // A rod with a random pose and velocities, and a bead, a second rod or the base touching one of
 // its spheres; returns the wall-frame energy change of one resolution relative to the start.
 Model impact_model(double mu, double e, int partner) {
-  return model_with({{"rods", {{"count", partner == 1 ? 2 : 1}}},
-                     {"beads", {{"count", partner == 0 ? 1 : 0}}},
-                     {"plates", {{"lid", false}}},
-                     {"gravity", 0},
-                     {"materials",
-                      {{"particle_particle", {{"mu", mu}, {"e", e}}},
-                       {"rod_plate", {{"mu", mu}, {"e", e}}}}}});
+  return model_with(
+      {{"rods", {{"count", partner == 1 ? 2 : 1}}},
+       {"beads", {{"count", partner == 0 ? 1 : 0}}},
+       {"plates", {{"lid", false}}},
+       {"gravity", 0},
+       {"materials",
+        {{"particle_particle", {{"mu", mu}, {"e", e}}}, {"rod_plate", {{"mu", mu}, {"e", e}}}}}});
 }
 
 double random_impact(std::mt19937_64& rng, const Model& m, int partner) {
@@ -158,8 +158,8 @@ double random_impact(std::mt19937_64& rng, const Model& m, int partner) {
     const int j = pick(rng);
     s.rods.axis[1] = random_unit(rng);
     const Vec3 d = random_unit(rng);
-    s.rods.position[1] = centre + d * (m.rod.radius[k] + m.rod.radius[j] - 1e-7) -
-                         m.rod.offset[j] * s.rods.axis[1];
+    s.rods.position[1] =
+        centre + d * (m.rod.radius[k] + m.rod.radius[j] - 1e-7) - m.rod.offset[j] * s.rods.axis[1];
     s.rods.velocity[1] = 50 * Vec3(u(rng), u(rng), u(rng));
     s.rods.angular_velocity[1] = 100 * Vec3(u(rng), u(rng), u(rng));
   } else {
@@ -176,7 +176,7 @@ double random_impact(std::mt19937_64& rng, const Model& m, int partner) {
   return (kinetic_energy(m, s, wall_v) - before) / before;
 }
 
-}  // namespace
+} // namespace
 
 TEST(ContactSolver, NoImpactRaisesKineticEnergy) {
   // 6,120 random eccentric impacts (rod-bead, rod-rod, rod-base) for e in {0, 0.3, 1} and
@@ -189,7 +189,9 @@ TEST(ContactSolver, NoImpactRaisesKineticEnergy) {
         const Model m = impact_model(mu, e, partner);
         for (int i = 0; i < 170; ++i) {
           const double change = random_impact(rng, m, partner);
-          if (change > 1e-12) ADD_FAILURE() << "e " << e << " mu " << mu << " partner " << partner << " change " << change;
+          if (change > 1e-12)
+            ADD_FAILURE() << "e " << e << " mu " << mu << " partner " << partner << " change "
+                          << change;
           worst = std::max(worst, change);
         }
       }
@@ -201,5 +203,6 @@ TEST(ContactSolver, FrictionlessElasticRodPlateImpactConservesEnergy) {
   // frictionless contact conserves energy exactly, eccentric or not.
   std::mt19937_64 rng(11);
   const Model m = impact_model(0.0, 1.0, 2);
-  for (int i = 0; i < 300; ++i) EXPECT_NEAR(random_impact(rng, m, 2), 0, 1e-9);
+  for (int i = 0; i < 300; ++i)
+    EXPECT_NEAR(random_impact(rng, m, 2), 0, 1e-9);
 }

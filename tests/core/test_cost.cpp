@@ -28,7 +28,8 @@ json with(json s, const json& patch) {
 // Steps a simulator built from the scene's initial condition; returns its final state.
 State stepped(const json& s, int steps) {
   Simulator sim(build_model(s, "cost scene"));
-  for (int i = 0; i < steps; ++i) sim.step();
+  for (int i = 0; i < steps; ++i)
+    sim.step();
   sim.check_health();
   return sim.state();
 }
@@ -36,7 +37,7 @@ State stepped(const json& s, int steps) {
 // Two plate periods at the default 5 us step: every rod is thrown off the base and lands again.
 constexpr int kPeriods2 = 2000;
 
-}  // namespace
+} // namespace
 
 TEST(Cost, BeadsOnlyDoesNoRodWork) {
   const int steps = 50;
@@ -46,7 +47,7 @@ TEST(Cost, BeadsOnlyDoesNoRodWork) {
               s.rods.angular_velocity.empty() && s.rods.plate_impacts.empty());
   EXPECT_EQ(s.work.rod_flights, 0u);
   EXPECT_GT(s.work.bead_flights, 0u);
-  EXPECT_EQ(s.work.noise_draws, 0u);  // eps is the default 0.015, but there are no rods
+  EXPECT_EQ(s.work.noise_draws, 0u); // eps is the default 0.015, but there are no rods
   EXPECT_EQ(s.beads.size(), 20u);
   EXPECT_GT(s.work.plate_checks, 0u);
 }
@@ -74,12 +75,14 @@ TEST(Cost, NoLidNoLidPass) {
 TEST(Cost, ZeroNoiseDrawsNoRandomNumbers) {
   const State quiet = stepped(with(scene(3, 20), {{"noise", {{"eps", 0.0}}}}), kPeriods2);
   EXPECT_EQ(quiet.work.noise_draws, 0u);
-  for (std::size_t r = 0; r < quiet.rods.size(); ++r) EXPECT_EQ(quiet.rods.plate_impacts[r], 0u);
+  for (std::size_t r = 0; r < quiet.rods.size(); ++r)
+    EXPECT_EQ(quiet.rods.plate_impacts[r], 0u);
   // The same scene with noise: the rods hit the plates and each impact draws one number.
   const State noisy = stepped(scene(3, 20), kPeriods2);
   EXPECT_GT(noisy.work.noise_draws, 0u);
   std::uint64_t impacts = 0;
-  for (std::size_t r = 0; r < noisy.rods.size(); ++r) impacts += noisy.rods.plate_impacts[r];
+  for (std::size_t r = 0; r < noisy.rods.size(); ++r)
+    impacts += noisy.rods.plate_impacts[r];
   EXPECT_EQ(impacts, noisy.work.noise_draws);
 }
 
@@ -91,9 +94,10 @@ TEST(Cost, NoLateralBoundaryNoBoundaryPass) {
 TEST(Cost, CircleAndAnnulusBoundariesArePassed) {
   const State circle = stepped(with(scene(3, 20), {{"boundary", {{"type", "circle"}}}}), 50);
   EXPECT_GT(circle.work.boundary_checks, 0u);
-  const State annulus = stepped(
-      with(scene(3, 20), {{"box", {{"L", 6}}}, {"boundary", {{"type", "annulus"}, {"inner_diameter", 4.0}}}}),
-      50);
+  const State annulus =
+      stepped(with(scene(3, 20), {{"box", {{"L", 6}}},
+                                  {"boundary", {{"type", "annulus"}, {"inner_diameter", 4.0}}}}),
+              50);
   EXPECT_GT(annulus.work.boundary_checks, 0u);
 }
 
@@ -116,7 +120,8 @@ Reach reach(const Model& m, const State& s) {
   for (std::size_t i = 0; i < s.rods.size(); ++i)
     for (std::size_t k = 0; k < m.rod.offset.size(); ++k)
       visit(s.rods.position[i] + m.rod.offset[k] * s.rods.axis[i], m.rod.radius[k]);
-  for (std::size_t i = 0; i < s.beads.size(); ++i) visit(s.beads.position[i], m.bead_radius);
+  for (std::size_t i = 0; i < s.beads.size(); ++i)
+    visit(s.beads.position[i], m.bead_radius);
   return out;
 }
 
@@ -161,7 +166,7 @@ json disk_scene(double phi_r, double phi_b) {
           {"time", {{"duration", 0.01}, {"output_interval", 0.001}}}};
 }
 
-}  // namespace
+} // namespace
 
 TEST(Cost, InitialConditionInsideTheDisk) {
   const Model m = build_model(disk_scene(0.15, 0.45), "disk");

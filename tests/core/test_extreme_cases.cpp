@@ -15,15 +15,19 @@ namespace {
 
 double potential_energy(const Model& m, const State& s) {
   double e = 0;
-  for (const auto& p : s.rods.position) e += m.rod.mass * m.gravity * p.z();
-  for (const auto& p : s.beads.position) e += m.bead_mass * m.gravity * p.z();
+  for (const auto& p : s.rods.position)
+    e += m.rod.mass * m.gravity * p.z();
+  for (const auto& p : s.beads.position)
+    e += m.bead_mass * m.gravity * p.z();
   return e;
 }
 
 double max_speed(const State& s) {
   double v = 0;
-  for (const auto& u : s.rods.velocity) v = std::max(v, u.norm());
-  for (const auto& u : s.beads.velocity) v = std::max(v, u.norm());
+  for (const auto& u : s.rods.velocity)
+    v = std::max(v, u.norm());
+  for (const auto& u : s.beads.velocity)
+    v = std::max(v, u.norm());
   return v;
 }
 
@@ -35,11 +39,11 @@ double run_checked(Simulator& sim, int steps) {
     worst = std::max(worst, sim.state().diagnostics.max_overlap_over_diameter);
     sim.state().diagnostics.reset();
   }
-  sim.check_health();  // throws NumericalError on NaN, runaway speed or escape from the gap
+  sim.check_health(); // throws NumericalError on NaN, runaway speed or escape from the gap
   return worst;
 }
 
-}  // namespace
+} // namespace
 
 TEST(ExtremeCases, DenseBeadPackStaysPhysical) {
   // Phi_b = 0.80 (a nearly jammed triangular pack), vibrated, 20 ms. Measured: worst overlap after
@@ -48,7 +52,7 @@ TEST(ExtremeCases, DenseBeadPackStaysPhysical) {
   ASSERT_GT(m.bead_count, 1100u);
   Simulator sim(m);
   const double overlap = run_checked(sim, 4000);
-  EXPECT_LT(overlap, 0.01);  // bounded: 1 % of a diameter
+  EXPECT_LT(overlap, 0.01); // bounded: 1 % of a diameter
   EXPECT_LT(max_speed(sim.state()), 4 * m.amplitude * m.omega());
 }
 
@@ -67,7 +71,7 @@ TEST(ExtremeCases, RodSqueezedBetweenBaseAndLidLosesEnergy) {
   sim.step();
   double energy = kinetic_energy(m, sim.state()) + potential_energy(m, sim.state());
   const double start = energy;
-  const double slack = m.rod.mass * m.gravity * m.gravity * m.dt * m.dt;  // one step's lift
+  const double slack = m.rod.mass * m.gravity * m.gravity * m.dt * m.dt; // one step's lift
   double worst_overlap = 0;
   for (int i = 0; i < 40000; ++i) {
     sim.step();
@@ -77,7 +81,7 @@ TEST(ExtremeCases, RodSqueezedBetweenBaseAndLidLosesEnergy) {
     energy = now;
   }
   sim.check_health();
-  EXPECT_LT(energy, 0.9 * start);  // friction and e = 0.1 did dissipate (measured: 0.76 in 0.2 s)
+  EXPECT_LT(energy, 0.9 * start); // friction and e = 0.1 did dissipate (measured: 0.76 in 0.2 s)
   EXPECT_LT(worst_overlap, 1e-6);
 }
 
@@ -129,10 +133,11 @@ TEST(ExtremeCases, HighVibrationAndLargeFrictionStayPhysical) {
 }
 
 TEST(ExtremeCases, TimeStepTooLargeStopsWithAClearMessage) {
-  const Model m = model_with({{"beads", {{"count", 1}}}, {"time", {{"dt", 1e-4}, {"output_interval", 0.01}}}});
+  const Model m =
+      model_with({{"beads", {{"count", 1}}}, {"time", {{"dt", 1e-4}, {"output_interval", 0.01}}}});
   State s = rodbead::testing::empty_state(m);
   s.beads.position[0] = Vec3(30, 30, 0.6);
-  s.beads.velocity[0] = Vec3(2000, 0, 0);  // 0.2 mm per step: half a bead radius
+  s.beads.velocity[0] = Vec3(2000, 0, 0); // 0.2 mm per step: half a bead radius
   Simulator sim(m, s);
   try {
     sim.check_health();

@@ -14,10 +14,10 @@ using rodbead::testing::model_with;
 TEST(Plates, BeadAtRestOnStillPlateStaysAtRest) {
   const Model m = model_with({{"beads", {{"count", 1}}}, {"plates", {{"amplitude", 0.0}}}});
   State s = rodbead::testing::empty_state(m);
-  const Vec3 start(20, 20, m.bead_radius);  // base at z = 0 when a0 = 0
+  const Vec3 start(20, 20, m.bead_radius); // base at z = 0 when a0 = 0
   s.beads.position[0] = start;
   Simulator sim(m, s);
-  const int steps = int(1.0 / m.dt);  // one simulated second
+  const int steps = int(1.0 / m.dt); // one simulated second
   double worst_drift = 0, worst_speed = 0;
   for (int i = 0; i < steps; ++i) {
     sim.step();
@@ -45,9 +45,10 @@ std::vector<double> reference_impacts(const Model& m, double h0, int count) {
   };
   while (int(impacts.size()) < count) {
     double a = t0 + 1e-9, step = 1e-6;
-    while (gap(a + step) > 0) a += step;  // bracket the first crossing
+    while (gap(a + step) > 0)
+      a += step; // bracket the first crossing
     double b = a + step;
-    for (int i = 0; i < 200; ++i) {  // bisection to round-off
+    for (int i = 0; i < 200; ++i) { // bisection to round-off
       const double mid = 0.5 * (a + b);
       (gap(mid) > 0 ? a : b) = mid;
     }
@@ -76,13 +77,16 @@ std::vector<double> engine_impacts(double dt, double h0, int count) {
     const double t = sim.state().time, z = sim.state().beads.position[0].z();
     const double vz = sim.state().beads.velocity[0].z();
     sim.step();
-    if (sim.state().beads.velocity[0].z() <= vz) continue;
+    if (sim.state().beads.velocity[0].z() <= vz)
+      continue;
     auto gap = [&](double tau) {
       return z + vz * tau - 0.5 * m.gravity * tau * tau - m.bead_radius - m.base_height(t + tau);
     };
     double a = 0, b = dt;
-    if (gap(a) <= 0) b = 0;
-    for (int i = 0; i < 100 && b > 0; ++i) (gap(0.5 * (a + b)) > 0 ? a : b) = 0.5 * (a + b);
+    if (gap(a) <= 0)
+      b = 0;
+    for (int i = 0; i < 100 && b > 0; ++i)
+      (gap(0.5 * (a + b)) > 0 ? a : b) = 0.5 * (a + b);
     impacts.push_back(t + b);
   }
   return impacts;
@@ -90,16 +94,17 @@ std::vector<double> engine_impacts(double dt, double h0, int count) {
 
 double worst_error(const std::vector<double>& a, const std::vector<double>& b) {
   double worst = 0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    worst = std::max(worst, std::abs(a[i] - b[i]));
   return worst;
 }
 
-}  // namespace
+} // namespace
 
 TEST(Plates, BouncingBeadMatchesEventDrivenReference) {
   const Model m = model_with({{"beads", {{"count", 1}}}, {"plates", {{"lid", false}}}});
   const double h0 = 0.2;
-  const int impacts = 3;  // later impacts chatter: intervals shrink and errors are amplified
+  const int impacts = 3; // later impacts chatter: intervals shrink and errors are amplified
   const auto reference = reference_impacts(m, h0, impacts);
   std::vector<double> errors;
   for (double dt : {8e-6, 4e-6, 2e-6, 1e-6}) {
@@ -141,7 +146,7 @@ TEST(Plates, HorizontalPlatesNeverPushSideways) {
     ASSERT_LE(now, energy * (1 + 1e-12)) << "step " << i;
     energy = now;
   }
-  EXPECT_LT(energy, start);  // friction did act
+  EXPECT_LT(energy, start); // friction did act
   EXPECT_EQ(sim.state().beads.position[1].x(), 60.0);
   EXPECT_EQ(sim.state().beads.position[1].y(), 60.0);
 }

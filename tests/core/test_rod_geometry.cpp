@@ -30,7 +30,8 @@ MonteCarlo sample(const RodSpheres& r, int points) {
   const std::size_t n = r.radius.size();
   std::vector<double> centre(n);
   const double span = r.length - r.radius.front() - r.radius.back();
-  for (std::size_t k = 0; k < n; ++k) centre[k] = r.radius.front() + span * k / double(n - 1);
+  for (std::size_t k = 0; k < n; ++k)
+    centre[k] = r.radius.front() + span * k / double(n - 1);
   const double rmax = 0.55;
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> ux(0, r.length), uy(-rmax, rmax);
@@ -44,7 +45,8 @@ MonteCarlo sample(const RodSpheres& r, int points) {
       inside2d |= dx * dx + y * y < r.radius[k] * r.radius[k];
     }
     in2d += inside2d;
-    if (!inside) continue;
+    if (!inside)
+      continue;
     in += 1, sx += x, sxx += x * x, sr2 += y * y + z * z, s_axis += y * y + z * z;
   }
   const double box = r.length * 4 * rmax * rmax;
@@ -52,13 +54,13 @@ MonteCarlo sample(const RodSpheres& r, int points) {
   mc.volume = box * in / points;
   mc.com = sx / in;
   const double var_x = sxx / in - mc.com * mc.com;
-  mc.inertia_axis = mc.volume * s_axis / in;                 // per unit density
-  mc.inertia_perp = mc.volume * (var_x + 0.5 * sr2 / in);    // about the COM, axis perpendicular
+  mc.inertia_axis = mc.volume * s_axis / in;              // per unit density
+  mc.inertia_perp = mc.volume * (var_x + 0.5 * sr2 / in); // about the COM, axis perpendicular
   mc.area = r.length * 2 * rmax * in2d / points;
   return mc;
 }
 
-}  // namespace
+} // namespace
 
 TEST(RodGeometry, TwoOverlappingSpheresAreExact) {
   // Two spheres of radius r at distance d: V = 2 (4/3) pi r^3 - pi (4r + d)(2r - d)^2 / 12, and
@@ -67,7 +69,8 @@ TEST(RodGeometry, TwoOverlappingSpheresAreExact) {
   const RodGeometry g = make_rod_geometry({2 * r + d, {r, r}}, 1.0);
   const double lens = pi * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12;
   EXPECT_NEAR(g.volume, 2 * 4.0 / 3 * pi * r * r * r - lens, 1e-7);
-  const double overlap = 2 * r * r * std::acos(d / (2 * r)) - 0.5 * d * std::sqrt(4 * r * r - d * d);
+  const double overlap =
+      2 * r * r * std::acos(d / (2 * r)) - 0.5 * d * std::sqrt(4 * r * r - d * d);
   // The shadow's width has a square-root edge where Simpson converges as h^1.5: 1e-6.
   EXPECT_NEAR(g.projected_area, 2 * pi * r * r - overlap, 1e-6);
   EXPECT_NEAR(g.tail_to_com, r + d / 2, 1e-12);
@@ -85,7 +88,8 @@ TEST(RodGeometry, PaperRodMatchesMonteCarlo) {
   EXPECT_NEAR(g.projected_area / mc.area, 1, 2e-3);
   // The union is not the sum: summing the 13 sphere volumes nearly doubles the mass.
   double sum = 0;
-  for (double radius : r.radius) sum += 4.0 / 3 * std::numbers::pi * std::pow(radius, 3);
+  for (double radius : r.radius)
+    sum += 4.0 / 3 * std::numbers::pi * std::pow(radius, 3);
   EXPECT_GT(sum / g.volume, 1.8);
   // Measured: volume 3.1025 mm^3, mass 26.99 mg, I_axis 3.376, I_perp 35.44 mg mm^2,
   // projected area 4.1185 mm^2, COM 1.94 mm from the tail.
@@ -95,7 +99,7 @@ TEST(RodGeometry, PaperRodMatchesMonteCarlo) {
 TEST(RodGeometry, OffsetsAreAboutTheCentreOfMass) {
   const RodGeometry g = make_rod_geometry(paper_rod(), 8.7);
   ASSERT_EQ(g.offset.size(), 13u);
-  EXPECT_NEAR(g.offset[1] - g.offset[0], (4.5 - 0.55 - 0.36) / 12, 1e-12);  // 0.2992 mm
-  EXPECT_LT(g.offset.front(), 0);  // tail behind the COM
+  EXPECT_NEAR(g.offset[1] - g.offset[0], (4.5 - 0.55 - 0.36) / 12, 1e-12); // 0.2992 mm
+  EXPECT_LT(g.offset.front(), 0);                                          // tail behind the COM
   EXPECT_GT(g.offset.back(), 0);
 }

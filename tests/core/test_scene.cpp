@@ -60,7 +60,8 @@ void expect_rejected(const json& scene, const std::string& path,
                      std::initializer_list<std::string> allowed) {
   SCOPED_TRACE(scene.dump());
   const std::string message = rejection(scene);
-  if (message.empty()) return;
+  if (message.empty())
+    return;
   EXPECT_NE(message.find(kSource), std::string::npos) << "no source file in: " << message;
   // The path must appear as a whole pointer: followed by ':' or ' ' (not a longer key).
   const bool named = message.find(path + ":") != std::string::npos ||
@@ -71,7 +72,7 @@ void expect_rejected(const json& scene, const std::string& path,
         << "no '" << fragment << "' in: " << message;
 }
 
-}  // namespace
+} // namespace
 
 // ---------------------------------------------------------------- the valid baseline
 
@@ -196,7 +197,7 @@ TEST(SceneValidation, AreaFractionsAboveWhatFits) {
                 {"beads", {{"area_fraction", 0.60}}},
                 {"time", {{"duration", 0.002}, {"output_interval", 0.001}}}};
   expect_rejected(scene, "/beads/area_fraction", {"0.85"});
-  scene["rods"]["area_fraction"] = 0.20;  // 0.80 fits
+  scene["rods"]["area_fraction"] = 0.20; // 0.80 fits
   EXPECT_NO_THROW(build_model(scene, kSource));
 }
 
@@ -247,8 +248,9 @@ TEST(SceneValidation, BadChoiceStrings) {
 
 TEST(SceneValidation, BoxTooSmall) {
   // Periodic: the box must hold 3 (l + 1) mm = 16.5 mm for l = 4.5 mm, i.e. L >= 3.67.
-  expect_rejected(tiny_with({{"box", {{"L", 3}}}, {"rods", {{"count", 1}}}, {"beads", {{"count", 0}}}}),
-                  "/box/L", {"allowed >= 3.66"});
+  expect_rejected(
+      tiny_with({{"box", {{"L", 3}}}, {"rods", {{"count", 1}}}, {"beads", {{"count", 0}}}}),
+      "/box/L", {"allowed >= 3.66"});
   expect_rejected(tiny_with({{"box", {{"L", 1}}}}), "/box/L", {"[2, 1000] rod lengths"});
 }
 
@@ -260,8 +262,8 @@ TEST(SceneValidation, LateralBoundaryDoesNotFit) {
 }
 
 TEST(SceneValidation, LoadSceneNamesTheFile) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("rodbead_test_scene_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("rodbead_test_scene_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "wrong_gap.json").string();
   {
@@ -298,9 +300,12 @@ TEST(SceneDefaults, ArePapersValues) {
   const Model m = build_model(json::object(), "defaults");
   // Rod: 13 spheres, 7 x 1.1 mm at the tail, 3 x 0.88 mm, 3 x 0.72 mm at the head, 4.5 mm long.
   ASSERT_EQ(m.rod.radius.size(), 13u);
-  for (int k = 0; k < 7; ++k) EXPECT_DOUBLE_EQ(m.rod.radius[k], 0.55) << k;
-  for (int k = 7; k < 10; ++k) EXPECT_DOUBLE_EQ(m.rod.radius[k], 0.44) << k;
-  for (int k = 10; k < 13; ++k) EXPECT_DOUBLE_EQ(m.rod.radius[k], 0.36) << k;
+  for (int k = 0; k < 7; ++k)
+    EXPECT_DOUBLE_EQ(m.rod.radius[k], 0.55) << k;
+  for (int k = 7; k < 10; ++k)
+    EXPECT_DOUBLE_EQ(m.rod.radius[k], 0.44) << k;
+  for (int k = 10; k < 13; ++k)
+    EXPECT_DOUBLE_EQ(m.rod.radius[k], 0.36) << k;
   EXPECT_DOUBLE_EQ(m.rod.length, 4.5);
   // Centre spacing (4.5 - 0.55 - 0.36) / 12 = 0.29917 mm; tail first (negative offsets).
   ASSERT_EQ(m.rod.offset.size(), 13u);
@@ -351,10 +356,9 @@ TEST(SceneDefaults, AreaFractionsToCounts) {
   EXPECT_EQ(m.rod_count, 106u);
   EXPECT_EQ(m.bead_count, 4738u);
   // N = round(Phi area / area_each), also for other fractions and boxes.
-  const Model n = build_model(
-      json::parse(R"({"box": {"L": 28}, "rods": {"area_fraction": 0.05},
+  const Model n = build_model(json::parse(R"({"box": {"L": 28}, "rods": {"area_fraction": 0.05},
                       "beads": {"area_fraction": 0.3}})"),
-      "fractions");
+                              "fractions");
   const double area = std::pow(28 * 4.5, 2);
   EXPECT_EQ(n.rod_count, std::size_t(std::llround(0.05 * area / n.rod.projected_area)));
   EXPECT_EQ(n.bead_count, std::size_t(std::llround(0.3 * area / (std::numbers::pi * 0.16))));
@@ -363,10 +367,10 @@ TEST(SceneDefaults, AreaFractionsToCounts) {
   EXPECT_EQ(c.rod_count, 7u);
   EXPECT_EQ(c.bead_count, 4738u);
   // Inside a circular boundary the fraction refers to the disk.
-  const Model d = build_model(
-      json::parse(R"({"boundary": {"type": "circle"}, "rods": {"area_fraction": 0.1},
+  const Model d =
+      build_model(json::parse(R"({"boundary": {"type": "circle"}, "rods": {"area_fraction": 0.1},
                       "beads": {"count": 0}})"),
-      "circle");
+                  "circle");
   const double disk = std::numbers::pi * std::pow(14 * 4.5 / 2, 2);
   EXPECT_EQ(d.rod_count, std::size_t(std::llround(0.1 * disk / d.rod.projected_area)));
 }
@@ -386,7 +390,7 @@ TEST(SceneOverrides, NumbersBooleansStringsAndNestedKeys) {
   EXPECT_EQ(scene["seed"], 77);
   EXPECT_TRUE(scene["seed"].is_number_integer());
   EXPECT_EQ(scene["initial"]["type"], "aligned");
-  EXPECT_EQ(scene["box"]["L"], 4);  // untouched keys stay
+  EXPECT_EQ(scene["box"]["L"], 4); // untouched keys stay
   const Model m = build_model(scene, "overridden");
   EXPECT_DOUBLE_EQ(m.amplitude, 0.05);
   EXPECT_FALSE(m.lid);
@@ -406,7 +410,7 @@ TEST(SceneOverrides, LaterOverrideWins) {
 
 TEST(SceneOverrides, OverriddenValuesAreValidated) {
   json scene = tiny();
-  apply_overrides(scene, {"plates.gap=abc"});  // not JSON: taken as the string "abc"
+  apply_overrides(scene, {"plates.gap=abc"}); // not JSON: taken as the string "abc"
   EXPECT_EQ(scene["plates"]["gap"], "abc");
   expect_rejected(scene, "/plates/gap", {"expected a number"});
   json unknown = tiny();
@@ -440,10 +444,10 @@ TEST(SceneOverrides, LoadSceneAppliesOverrides) {
 
 TEST(SceneSchema, TableHasEveryKeyOnce) {
   const std::string table = scene_schema_markdown();
-  for (const char* key : {"`box.L`", "`rods.count`", "`rods.area_fraction`", "`beads.count`",
-                          "`beads.area_fraction`", "`plates.gap`", "`plates.lid`",
-                          "`noise.eps`", "`noise.mode`", "`boundary.type`", "`initial.type`",
-                          "`time.dt`", "`time.duration`", "`time.output_interval`", "`seed`"}) {
+  for (const char* key :
+       {"`box.L`", "`rods.count`", "`rods.area_fraction`", "`beads.count`", "`beads.area_fraction`",
+        "`plates.gap`", "`plates.lid`", "`noise.eps`", "`noise.mode`", "`boundary.type`",
+        "`initial.type`", "`time.dt`", "`time.duration`", "`time.output_interval`", "`seed`"}) {
     const auto at = table.find(key);
     EXPECT_NE(at, std::string::npos) << key;
     EXPECT_EQ(table.find(key, at + 1), std::string::npos) << key << " twice";

@@ -16,13 +16,14 @@ using rodbead::testing::model_with;
 namespace {
 
 struct RodRun {
-  double speed_along_axis;  // mm/s, time average of v_xy . n_xy (positive: head first)
-  double net_speed;         // mm/s, |net displacement| / time
+  double speed_along_axis; // mm/s, time average of v_xy . n_xy (positive: head first)
+  double net_speed;        // mm/s, |net displacement| / time
 };
 
 RodRun run_rod(const nlohmann::json& patch, double seconds, std::uint64_t seed) {
   nlohmann::json scene = {{"rods", {{"count", 1}}}, {"box", {{"L", 4}}}, {"seed", seed}};
-  if (!patch.is_null()) scene.merge_patch(patch);
+  if (!patch.is_null())
+    scene.merge_patch(patch);
   const Model m = model_with(scene);
   Simulator sim(m);
   const Vec3 start = sim.state().rods.position[0];
@@ -39,7 +40,7 @@ RodRun run_rod(const nlohmann::json& patch, double seconds, std::uint64_t seed) 
   return {along / double(steps), std::hypot(d.x(), d.y()) / seconds};
 }
 
-}  // namespace
+} // namespace
 
 TEST(SingleParticle, RodMovesTowardsItsHead) {
   // Eight independent rods (seeds 1-8: random headings), 2 s each. A minority of starts can fall
@@ -52,12 +53,14 @@ TEST(SingleParticle, RodMovesTowardsItsHead) {
                 speeds.back());
   }
   double mean = 0, var = 0;
-  for (double v : speeds) mean += v / speeds.size();
-  for (double v : speeds) var += (v - mean) * (v - mean) / (speeds.size() - 1);
+  for (double v : speeds)
+    mean += v / speeds.size();
+  for (double v : speeds)
+    var += (v - mean) * (v - mean) / (speeds.size() - 1);
   const double error = std::sqrt(var / speeds.size());
   std::printf("mean %.3f +- %.3f mm/s\n", mean, error);
-  EXPECT_GT(mean, 3 * error);  // head first, at three standard errors
-  EXPECT_GT(mean, 0.5);        // and a real speed, not a creep (mm/s)
+  EXPECT_GT(mean, 3 * error); // head first, at three standard errors
+  EXPECT_GT(mean, 0.5);       // and a real speed, not a creep (mm/s)
 }
 
 TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
@@ -71,10 +74,13 @@ TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
         run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}}}, 1.0, seed)
             .speed_along_axis);
   double mean = 0, var = 0;
-  for (double v : speeds) mean += v / speeds.size();
-  for (double v : speeds) var += (v - mean) * (v - mean) / (speeds.size() - 1);
+  for (double v : speeds)
+    mean += v / speeds.size();
+  for (double v : speeds)
+    var += (v - mean) * (v - mean) / (speeds.size() - 1);
   const double error = std::sqrt(var / speeds.size());
   std::printf("symmetric rod: mean along-axis speed %.3f +- %.3f mm/s\n", mean, error);
   EXPECT_LT(std::abs(mean), 3 * error + 0.02);
-  for (double v : speeds) EXPECT_LT(std::abs(v), 1.0);
+  for (double v : speeds)
+    EXPECT_LT(std::abs(v), 1.0);
 }

@@ -31,7 +31,8 @@ struct H5 {
   herr_t (*close)(hid_t);
   H5(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
   ~H5() {
-    if (id >= 0) close(id);
+    if (id >= 0)
+      close(id);
   }
   H5(const H5&) = delete;
   operator hid_t() const { return id; }
@@ -43,16 +44,19 @@ bool exists(hid_t file, const std::string& path) {
   std::stringstream parts(path);
   std::string part;
   while (std::getline(parts, part, '/')) {
-    if (part.empty()) continue;
+    if (part.empty())
+      continue;
     prefix += "/" + part;
-    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0)
+      return false;
   }
   return true;
 }
 
 std::vector<hsize_t> shape(hid_t file, const std::string& path) {
   H5 ds(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose);
-  if (ds < 0) return {};
+  if (ds < 0)
+    return {};
   H5 space(H5Dget_space(ds), H5Sclose);
   std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space));
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
@@ -61,21 +65,31 @@ std::vector<hsize_t> shape(hid_t file, const std::string& path) {
 
 template <class T> std::vector<T> read(hid_t file, const std::string& path, hid_t memtype) {
   H5 ds(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose);
-  if (ds < 0) return {};
+  if (ds < 0)
+    return {};
   H5 space(H5Dget_space(ds), H5Sclose);
   std::vector<T> values(H5Sget_simple_extent_npoints(space));
-  if (!values.empty()) H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  if (!values.empty())
+    H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
   return values;
 }
-std::vector<double> doubles(hid_t f, const std::string& p) { return read<double>(f, p, H5T_NATIVE_DOUBLE); }
-std::vector<std::int64_t> int64s(hid_t f, const std::string& p) { return read<std::int64_t>(f, p, H5T_NATIVE_INT64); }
-std::vector<std::int32_t> int32s(hid_t f, const std::string& p) { return read<std::int32_t>(f, p, H5T_NATIVE_INT32); }
+std::vector<double> doubles(hid_t f, const std::string& p) {
+  return read<double>(f, p, H5T_NATIVE_DOUBLE);
+}
+std::vector<std::int64_t> int64s(hid_t f, const std::string& p) {
+  return read<std::int64_t>(f, p, H5T_NATIVE_INT64);
+}
+std::vector<std::int32_t> int32s(hid_t f, const std::string& p) {
+  return read<std::int32_t>(f, p, H5T_NATIVE_INT32);
+}
 
 std::string string_attribute(hid_t file, const std::string& object, const std::string& name) {
-  if (H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0) return "<absent>";
+  if (H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
+    return "<absent>";
   H5 attr(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   H5 type(H5Aget_type(attr), H5Tclose);
-  if (H5Tget_class(type) != H5T_STRING) return "<not a string>";
+  if (H5Tget_class(type) != H5T_STRING)
+    return "<not a string>";
   if (H5Tis_variable_str(type) > 0) {
     char* text = nullptr;
     H5 memtype(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -87,12 +101,14 @@ std::string string_attribute(hid_t file, const std::string& object, const std::s
   }
   std::string out(H5Tget_size(type), '\0');
   H5Aread(attr, type, out.data());
-  while (!out.empty() && out.back() == '\0') out.pop_back();
+  while (!out.empty() && out.back() == '\0')
+    out.pop_back();
   return out;
 }
 
 std::vector<int> int_attribute(hid_t file, const std::string& object, const std::string& name) {
-  if (H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0) return {};
+  if (H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
+    return {};
   H5 attr(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   H5 space(H5Aget_space(attr), H5Sclose);
   std::vector<int> values(H5Sget_simple_extent_npoints(space));
@@ -111,8 +127,8 @@ ObjectInfo object_info(hid_t file, const std::string& path) {
   ObjectInfo out;
 #if H5_VERSION_GE(1, 12, 0)
   H5O_info2_t info;
-  if (H5Oget_info_by_name3(file, path.c_str(), &info, H5O_INFO_BASIC | H5O_INFO_TIME,
-                           H5P_DEFAULT) < 0)
+  if (H5Oget_info_by_name3(file, path.c_str(), &info, H5O_INFO_BASIC | H5O_INFO_TIME, H5P_DEFAULT) <
+      0)
     return out;
   char* text = nullptr;
   H5Otoken_to_str(file, &info.token, &text);
@@ -120,8 +136,8 @@ ObjectInfo object_info(hid_t file, const std::string& path) {
   H5free_memory(text);
 #else
   H5O_info_t info;
-  if (H5Oget_info_by_name2(file, path.c_str(), &info, H5O_INFO_BASIC | H5O_INFO_TIME,
-                           H5P_DEFAULT) < 0)
+  if (H5Oget_info_by_name2(file, path.c_str(), &info, H5O_INFO_BASIC | H5O_INFO_TIME, H5P_DEFAULT) <
+      0)
     return out;
   out.address = std::to_string(info.addr);
 #endif
@@ -159,10 +175,12 @@ std::string dataset_bytes(hid_t file, const std::string& path) {
   H5 space(H5Dget_space(ds), H5Sclose);
   const std::size_t size = H5Tget_size(type) * H5Sget_simple_extent_npoints(space);
   std::string bytes(size, '\0');
-  if (size) H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+  if (size)
+    H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
   std::ostringstream head;
   head << "class " << H5Tget_class(type) << " size " << H5Tget_size(type) << " shape";
-  for (hsize_t d : shape(file, path)) head << " " << d;
+  for (hsize_t d : shape(file, path))
+    head << " " << d;
   return head.str() + "\n" + bytes;
 }
 
@@ -189,12 +207,16 @@ std::map<std::string, std::string> attributes(hid_t file, const std::string& pat
 std::map<std::string, std::string> contents(const std::string& filename) {
   std::map<std::string, std::string> out;
   H5 file(H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (file < 0) return out;
+  if (file < 0)
+    return out;
   for (const auto& path : all_paths(file)) {
-    if (is_dataset(file, path)) out[path] = dataset_bytes(file, path);
-    for (const auto& [name, bytes] : attributes(file, path)) out[path + "@" + name] = bytes;
+    if (is_dataset(file, path))
+      out[path] = dataset_bytes(file, path);
+    for (const auto& [name, bytes] : attributes(file, path))
+      out[path + "@" + name] = bytes;
   }
-  for (const auto& [name, bytes] : attributes(file, "/")) out["/@" + name] = bytes;
+  for (const auto& [name, bytes] : attributes(file, "/"))
+    out["/@" + name] = bytes;
   return out;
 }
 
@@ -208,17 +230,22 @@ std::string file_bytes(const fs::path& path) {
 // Reports the first differing entries of two contents() maps; true when equal.
 ::testing::AssertionResult same_contents(const std::map<std::string, std::string>& a,
                                          const std::map<std::string, std::string>& b) {
-  if (a.empty()) return ::testing::AssertionFailure() << "first file is empty or unreadable";
+  if (a.empty())
+    return ::testing::AssertionFailure() << "first file is empty or unreadable";
   std::ostringstream diff;
   int differences = 0;
   for (const auto& [path, bytes] : a) {
     const auto other = b.find(path);
-    if (other == b.end()) diff << "  only in the first: " << path << "\n", ++differences;
-    else if (other->second != bytes) diff << "  differs: " << path << "\n", ++differences;
+    if (other == b.end())
+      diff << "  only in the first: " << path << "\n", ++differences;
+    else if (other->second != bytes)
+      diff << "  differs: " << path << "\n", ++differences;
   }
   for (const auto& [path, bytes] : b)
-    if (!a.count(path)) diff << "  only in the second: " << path << "\n", ++differences;
-  if (differences) return ::testing::AssertionFailure() << differences << " differences:\n" << diff.str();
+    if (!a.count(path))
+      diff << "  only in the second: " << path << "\n", ++differences;
+  if (differences)
+    return ::testing::AssertionFailure() << differences << " differences:\n" << diff.str();
   return ::testing::AssertionSuccess();
 }
 
@@ -232,7 +259,7 @@ json scene(int rods, int beads, double duration = 0.004) {
 }
 
 class Trajectory : public ::testing::Test {
- protected:
+protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
@@ -258,7 +285,7 @@ class Trajectory : public ::testing::Test {
   fs::path dir_;
 };
 
-}  // namespace
+} // namespace
 
 // ---------------------------------------------------------------- layout
 
@@ -282,8 +309,8 @@ TEST_F(Trajectory, SpeciesGroupsFollowTheScene) {
   };
   for (const Case c : {Case{3, 20}, Case{0, 20}, Case{3, 0}}) {
     SCOPED_TRACE("rods " + std::to_string(c.rods) + " beads " + std::to_string(c.beads));
-    const std::string out =
-        run(scene(c.rods, c.beads), "r" + std::to_string(c.rods) + "b" + std::to_string(c.beads) + ".h5");
+    const std::string out = run(scene(c.rods, c.beads), "r" + std::to_string(c.rods) + "b" +
+                                                            std::to_string(c.beads) + ".h5");
     H5 file(H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     ASSERT_GE(file, 0);
     EXPECT_EQ(exists(file, "/particles/rods"), c.rods > 0);
@@ -324,8 +351,8 @@ TEST_F(Trajectory, PositionShapeUnitsAndHardLinks) {
       EXPECT_EQ(edges.address, position.address) << series;
       EXPECT_GE(position.refcount, 2u) << series;
       for (const char* element : {"image", "velocity", "angular_velocity"})
-        EXPECT_EQ(object_info(file, group + "/" + element + "/" + series).address,
-                  position.address) << element << "/" << series;
+        EXPECT_EQ(object_info(file, group + "/" + element + "/" + series).address, position.address)
+            << element << "/" << series;
     }
     // Edges: (L, L, w) every frame.
     const auto edges = doubles(file, group + "/box/edges/value");
@@ -348,7 +375,8 @@ TEST_F(Trajectory, PositionShapeUnitsAndHardLinks) {
   EXPECT_FALSE(exists(file, "/particles/beads/orientation"));
   const auto axis = doubles(file, "/particles/rods/orientation/value");
   for (std::size_t k = 0; k + 2 < axis.size(); k += 3)
-    EXPECT_NEAR(axis[k] * axis[k] + axis[k + 1] * axis[k + 1] + axis[k + 2] * axis[k + 2], 1.0, 1e-9);
+    EXPECT_NEAR(axis[k] * axis[k] + axis[k + 1] * axis[k + 1] + axis[k + 2] * axis[k + 2], 1.0,
+                1e-9);
   // The polar order: one value per frame, in [0, 1].
   EXPECT_EQ(shape(file, "/observables/polar_order/value"), (std::vector<hsize_t>{T}));
   for (double p : doubles(file, "/observables/polar_order/value")) {
@@ -364,16 +392,18 @@ TEST_F(Trajectory, IdsSpeciesAndTimes) {
   H5 file(H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   ASSERT_GE(file, 0);
   std::vector<std::int64_t> rod_ids(rods), bead_ids(beads);
-  for (int i = 0; i < rods; ++i) rod_ids[i] = i;
-  for (int i = 0; i < beads; ++i) bead_ids[i] = rods + i;
+  for (int i = 0; i < rods; ++i)
+    rod_ids[i] = i;
+  for (int i = 0; i < beads; ++i)
+    bead_ids[i] = rods + i;
   EXPECT_EQ(int64s(file, "/particles/rods/id"), rod_ids);
   EXPECT_EQ(int64s(file, "/particles/beads/id"), bead_ids);
   EXPECT_EQ(int32s(file, "/particles/rods/species"), std::vector<std::int32_t>(rods, 0));
   EXPECT_EQ(int32s(file, "/particles/beads/species"), std::vector<std::int32_t>(beads, 1));
   EXPECT_EQ(string_attribute(file, "/particles/rods/mass", "unit"), "mg");
   EXPECT_EQ(string_attribute(file, "/particles/beads/radius", "unit"), "mm");
-  for (const char* group : {"/particles/rods/position", "/particles/beads/position",
-                            "/observables/plate_height"}) {
+  for (const char* group :
+       {"/particles/rods/position", "/particles/beads/position", "/observables/plate_height"}) {
     SCOPED_TRACE(group);
     const auto steps = int64s(file, std::string(group) + "/step");
     const auto times = doubles(file, std::string(group) + "/time");
@@ -381,7 +411,7 @@ TEST_F(Trajectory, IdsSpeciesAndTimes) {
     ASSERT_EQ(times.size(), steps.size());
     for (std::size_t t = 0; t < steps.size(); ++t) {
       EXPECT_EQ(steps[t], std::int64_t(t) * m.steps_per_frame) << t;
-      EXPECT_EQ(times[t], double(steps[t]) * m.dt) << t;  // exactly step * dt
+      EXPECT_EQ(times[t], double(steps[t]) * m.dt) << t; // exactly step * dt
     }
   }
   // The plate height at each frame is the base's z at that time.
@@ -452,7 +482,7 @@ json restart_scene() {
   return s;
 }
 
-}  // namespace
+} // namespace
 
 TEST_F(Trajectory, InterruptedRunLeavesPartialAndCheckpointOnly) {
   const Model m = build_model(restart_scene(), "restart.json");
@@ -463,7 +493,7 @@ TEST_F(Trajectory, InterruptedRunLeavesPartialAndCheckpointOnly) {
   const RunSummary summary = run_simulation(m, options);
   EXPECT_FALSE(summary.complete);
   EXPECT_EQ(summary.frames, 4);
-  EXPECT_EQ(summary.steps, 3 * m.steps_per_frame);  // frame 0 is the initial condition
+  EXPECT_EQ(summary.steps, 3 * m.steps_per_frame); // frame 0 is the initial condition
   EXPECT_FALSE(fs::exists(path("out.h5")));
   EXPECT_TRUE(fs::exists(path("out.h5.partial")));
   EXPECT_TRUE(fs::exists(path("out.h5.ckpt")));
@@ -481,14 +511,14 @@ TEST_F(Trajectory, ResumedRunIsBitwiseTheUninterruptedRun) {
   RunOptions options;
   options.output = path("pieces.h5");
   options.checkpoint_every = 1;
-  options.stop_after = 3;  // interrupted after frame 2
+  options.stop_after = 3; // interrupted after frame 2
   EXPECT_FALSE(run_simulation(m, options).complete);
   options.resume = true;
-  options.stop_after = 7;  // interrupted again after frame 6
+  options.stop_after = 7; // interrupted again after frame 6
   options.checkpoint_every = 2;
   EXPECT_FALSE(run_simulation(m, options).complete);
   EXPECT_FALSE(fs::exists(path("pieces.h5")));
-  options.stop_after = -1;  // to the end
+  options.stop_after = -1; // to the end
   const RunSummary last = run_simulation(m, options);
   EXPECT_TRUE(last.complete);
   EXPECT_EQ(last.frames, m.total_frames + 1);
@@ -502,7 +532,8 @@ TEST_F(Trajectory, ResumedRunIsBitwiseTheUninterruptedRun) {
   H5 file(H5Fopen(whole.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   const auto omega = doubles(file, "/particles/rods/angular_velocity/value");
   double largest = 0;
-  for (std::size_t k = 2; k < omega.size(); k += 3) largest = std::max(largest, std::abs(omega[k]));
+  for (std::size_t k = 2; k < omega.size(); k += 3)
+    largest = std::max(largest, std::abs(omega[k]));
   EXPECT_GT(largest, 0.0);
 }
 

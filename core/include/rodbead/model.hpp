@@ -24,50 +24,50 @@ enum class InitialCondition { random, aligned };
 
 struct Model {
   // Box: periodic in x and y with side box_length when there is no lateral boundary.
-  double box_length = 0;  // mm
+  double box_length = 0; // mm
   // Plates: base at z = amplitude cos(2 pi f t) + amplitude, lid at base + gap.
   double gap = 0;
-  double frequency = 0;  // Hz
-  double amplitude = 0;  // mm
+  double frequency = 0; // Hz
+  double amplitude = 0; // mm
   bool lid = true;
-  double gravity = 0;  // mm/s^2, pointing to -z
+  double gravity = 0; // mm/s^2, pointing to -z
 
   // Species. A scene without rods (beads) has rod_count (bead_count) zero and no arrays for them.
   std::size_t rod_count = 0;
   std::size_t bead_count = 0;
-  RodGeometry rod;  // sphere offsets, radii, union mass and inertia
+  RodGeometry rod; // sphere offsets, radii, union mass and inertia
   double bead_radius = 0, bead_mass = 0, bead_inertia = 0;
 
   // Table 1 of the paper.
   Material particle_particle, rod_plate, rod_boundary, bead_wall;
 
   // Rotational noise at rod-plate impacts: omega_z = eps * v_rel * eta, eta = +-1.
-  double noise_eps = 0;  // 1/mm
+  double noise_eps = 0; // 1/mm
   NoiseMode noise_mode = NoiseMode::set;
 
   LateralBoundary boundary = LateralBoundary::none;
-  double boundary_outer_radius = 0, boundary_inner_radius = 0;  // mm, centred in the box
+  double boundary_outer_radius = 0, boundary_inner_radius = 0; // mm, centred in the box
 
   InitialCondition initial = InitialCondition::random;
 
   // Time stepping and the contact solver.
-  double dt = 0, duration = 0, output_interval = 0;  // s
+  double dt = 0, duration = 0, output_interval = 0; // s
   std::int64_t steps_per_frame = 0, total_frames = 0;
-  int max_sweeps = 0;                // cap on Gauss-Seidel sweeps per phase
-  int position_sweeps = 0;           // overlap projection sweeps
-  double velocity_tolerance = 0;     // mm/s: a contact approaching slower than this is resolved
-  double restitution_threshold = 0;  // mm/s: impacts slower than this are perfectly inelastic
-  double neighbour_skin = 0;         // mm
+  int max_sweeps = 0;               // cap on Gauss-Seidel sweeps per phase
+  int position_sweeps = 0;          // overlap projection sweeps
+  double velocity_tolerance = 0;    // mm/s: a contact approaching slower than this is resolved
+  double restitution_threshold = 0; // mm/s: impacts slower than this are perfectly inelastic
+  double neighbour_skin = 0;        // mm
 
   std::uint64_t seed = 0;
-  nlohmann::json scene;  // the full scene with every default filled in (written into outputs)
+  nlohmann::json scene; // the full scene with every default filled in (written into outputs)
 
   bool periodic() const { return boundary == LateralBoundary::none; }
-  double omega() const;  // 2 pi f
-  double gamma() const;  // a0 omega^2 / g
+  double omega() const; // 2 pi f
+  double gamma() const; // a0 omega^2 / g
   double base_height(double t) const;
   double base_velocity(double t) const;
   double max_sphere_radius() const;
 };
 
-}  // namespace rodbead
+} // namespace rodbead

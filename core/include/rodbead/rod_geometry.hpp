@@ -13,21 +13,21 @@
 namespace rodbead {
 
 struct RodSpheres {
-  double length = 0;           // mm, tail end to head end
-  std::vector<double> radius;  // mm, listed from the tail to the head
+  double length = 0;          // mm, tail end to head end
+  std::vector<double> radius; // mm, listed from the tail to the head
 };
 
 struct RodGeometry {
   double length = 0;
-  std::vector<double> offset;  // mm, sphere centre along the axis from the centre of mass (tail < 0)
-  std::vector<double> radius;  // mm
-  double volume = 0, mass = 0;                // mm^3, mg
-  double inertia_axis = 0, inertia_perp = 0;  // mg mm^2, about the centre of mass
-  double projected_area = 0;                  // mm^2
-  double tail_to_com = 0;                     // mm, from the tail end to the centre of mass
+  std::vector<double> offset; // mm, sphere centre along the axis from the centre of mass (tail < 0)
+  std::vector<double> radius; // mm
+  double volume = 0, mass = 0;               // mm^3, mg
+  double inertia_axis = 0, inertia_perp = 0; // mg mm^2, about the centre of mass
+  double projected_area = 0;                 // mm^2
+  double tail_to_com = 0;                    // mm, from the tail end to the centre of mass
 };
 
 // Spheres spaced uniformly so that the first and last are tangent to the rod's ends.
 RodGeometry make_rod_geometry(const RodSpheres& spheres, double density);
 
-}  // namespace rodbead
+} // namespace rodbead

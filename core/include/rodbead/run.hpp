@@ -15,7 +15,7 @@ namespace rodbead {
 struct RunOptions {
   std::string output;                 // OUT.h5
   bool resume = false;                // continue from OUT.h5.partial + OUT.h5.ckpt
-  std::int64_t checkpoint_every = 10;  // frames between checkpoints
+  std::int64_t checkpoint_every = 10; // frames between checkpoints
   std::int64_t stop_after = -1;       // stop (resumably) after this many frames; -1: run to the end
   bool progress = false;              // live progress line on stderr
 };
@@ -33,4 +33,4 @@ void write_checkpoint(const std::string& path, const Model& model, const State& 
                       std::int64_t frames);
 State read_checkpoint(const std::string& path, const Model& model, std::int64_t& frames);
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -30,4 +30,4 @@ Model load_scene(const std::string& path, const std::vector<std::string>& overri
 // docs/scene.md is generated from it, so the document cannot drift from the code.
 std::string scene_schema_markdown();
 
-}  // namespace rodbead
+} // namespace rodbead

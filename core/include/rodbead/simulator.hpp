@@ -25,16 +25,16 @@ struct StageTimes {
   }
 };
 
-struct Workspace;  // scratch arrays of the step (step.cpp), sized once
+struct Workspace; // scratch arrays of the step (step.cpp), sized once
 
 // The initial state the model's `initial` and `seed` ask for (initial_conditions.cpp). Throws
 // std::runtime_error when the particles cannot be placed without overlap.
 State make_initial_state(const Model& model);
 
 class Simulator {
- public:
-  explicit Simulator(Model model);            // from the model's initial condition
-  Simulator(Model model, State state);        // from a given state (restart, tests)
+public:
+  explicit Simulator(Model model);     // from the model's initial condition
+  Simulator(Model model, State state); // from a given state (restart, tests)
   ~Simulator();
   Simulator(Simulator&&) noexcept;
 
@@ -47,11 +47,11 @@ class Simulator {
   // Checks the state for NaN, runaway speeds and particles outside the gap; throws NumericalError.
   void check_health() const;
 
- private:
+private:
   Model model_;
   State state_;
   std::unique_ptr<Workspace> ws_;
   StageTimes times_;
 };
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -12,17 +12,17 @@ namespace rodbead {
 using Vec3 = Eigen::Vector3d;
 
 struct RodState {
-  std::vector<Vec3> position;          // centre of mass, unwrapped (mm)
-  std::vector<Vec3> velocity;          // mm/s
-  std::vector<Vec3> axis;              // unit vector, tail -> head
-  std::vector<Vec3> angular_velocity;  // rad/s, world frame
-  std::vector<std::uint64_t> plate_impacts;  // counter keying the rod's noise draws
+  std::vector<Vec3> position;               // centre of mass, unwrapped (mm)
+  std::vector<Vec3> velocity;               // mm/s
+  std::vector<Vec3> axis;                   // unit vector, tail -> head
+  std::vector<Vec3> angular_velocity;       // rad/s, world frame
+  std::vector<std::uint64_t> plate_impacts; // counter keying the rod's noise draws
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);
 };
 
 struct BeadState {
-  std::vector<Vec3> position;  // unwrapped (mm)
+  std::vector<Vec3> position; // unwrapped (mm)
   std::vector<Vec3> velocity;
   std::vector<Vec3> angular_velocity;
   std::size_t size() const { return position.size(); }
@@ -34,8 +34,8 @@ struct Diagnostics {
   double max_overlap_over_diameter = 0;
   std::uint64_t unresolved_contacts = 0;
   int max_solver_sweeps = 0;
-  std::uint64_t contact_steps = 0;  // sum over steps of the number of active contacts
-  std::uint64_t energy_clamps = 0;  // restitution phases scaled back so as not to gain energy
+  std::uint64_t contact_steps = 0; // sum over steps of the number of active contacts
+  std::uint64_t energy_clamps = 0; // restitution phases scaled back so as not to gain energy
   std::uint64_t steps = 0;
   void reset() { *this = Diagnostics{}; }
 };
@@ -56,4 +56,4 @@ struct State {
   WorkCounters work;
 };
 
-}  // namespace rodbead
+} // namespace rodbead

@@ -11,7 +11,7 @@
 namespace rodbead {
 
 class TrajectoryWriter {
- public:
+public:
   // Creates (truncates) `path` and writes the static parts: ids, species, masses, parameters.
   TrajectoryWriter(const std::string& path, const Model& model);
   // Reopens `path`, keeping its first `frames` frames.
@@ -23,13 +23,13 @@ class TrajectoryWriter {
   std::int64_t frames() const;
   void flush();
 
-  struct Impl;  // the open file and its series (trajectory_writer.cpp)
+  struct Impl; // the open file and its series (trajectory_writer.cpp)
 
- private:
+private:
   std::unique_ptr<Impl> impl_;
 };
 
 // In-plane polar order P = |<n_i>| with n_i the unit in-plane projection of rod i's axis.
 double polar_order(const RodState& rods, double* mean_x = nullptr, double* mean_y = nullptr);
 
-}  // namespace rodbead
+} // namespace rodbead
