@@ -91,6 +91,34 @@ std::vector<double> scaled(const std::vector<double>& v, double factor) {
   return out;
 }
 
+// gnuplot stops the whole script when a panel has no plottable point ("x range is invalid", "all
+// points y value undefined"), which a short run or an empty family can cause. Every panel
+// therefore also plots one invisible anchor point: the first plottable point of its own data (so
+// autoscaling is unchanged) or (1, 1) when there is none.
+struct Anchor {
+  std::string block, clause;
+};
+using Series = std::pair<std::vector<double>, std::vector<double>>;
+
+Anchor anchor(const std::vector<Series>& series, bool logx = false, bool logy = false) {
+  static int count = 0;
+  const std::string name = "Z" + std::to_string(count++);
+  double ax = 1, ay = 1;
+  bool found = false;
+  for (const auto& [x, y] : series) {
+    for (std::size_t i = 0; i < x.size() && i < y.size() && !found; ++i)
+      if (std::isfinite(x[i]) && std::isfinite(y[i]) && (!logx || x[i] > 0) && (!logy || y[i] > 0)) {
+        ax = x[i];
+        ay = y[i];
+        found = true;
+      }
+    if (found)
+      break;
+  }
+  return {datablock(name, {{ax}, {ay}}),
+          ", $" + name + " u 1:2 w p pt 7 ps 0 lc rgb '#ff000000' notitle"};
+}
+
 // The phase label of each trajectory named in rb-phase results, by file name.
 std::map<std::string, std::string> phase_labels(const Inputs& in) {
   std::map<std::string, std::string> out;
@@ -141,6 +169,7 @@ Figure orientation(const Options& o, const Inputs& in) {
   Figure fig;
   std::string body, plot_c = "plot ", data;
   std::vector<double> eps, tau, tau_error;
+  std::vector<Series> curves;
   int i = 0;
   for (auto& [epsilon, e] : by_eps) {
     for (double& c : e.c)
@@ -155,6 +184,7 @@ Figure orientation(const Options& o, const Inputs& in) {
     tau_error.push_back(err);
     const std::string name = "C" + std::to_string(i);
     data += datablock(name, {e.lag, e.c});
+    curves.emplace_back(e.lag, e.c);
     const std::string lt = std::to_string(i + 1);
     plot_c += std::string(i ? ", " : "") + "$" + name + " u 1:2 w p pt 7 ps 0.5 lt " + lt +
               " title " + quoted("ε = " + sig(epsilon, 3) + " mm^{-1}") + ", " + gp(a) +
@@ -165,7 +195,9 @@ Figure orientation(const Options& o, const Inputs& in) {
     ++i;
   }
   data += datablock("T", {eps, tau, tau_error});
-  body += data + multiplot(o, 1, 2);
+  const Anchor zc = anchor(curves, false, true), zd = anchor({{eps, tau}}, true, true);
+  plot_c += zc.clause;
+  body += data + zc.block + zd.block + multiplot(o, 1, 2);
   body += "set title '(c) single rod: C(t) = <n(t_0+t)·n(t_0)>, dashed: A exp(-t/τ)'\n"
           "set xlabel 't (s)'\nset ylabel 'C(t)'\nset logscale y\nset yrange [0.01:1.2]\n"
           "set key bottom left\n" +
@@ -187,7 +219,7 @@ Figure orientation(const Options& o, const Inputs& in) {
     fig.summary.add("exponent b of tau = A eps^b (paper: -2)",
                     "not fitted (fewer than two eps)");
   }
-  body += "set key bottom left\n" + plot_d + "\n";
+  body += "set key bottom left\n" + plot_d + zd.clause + "\n";
   fig.caption = "Fig. 1c-d: single-rod orientation autocorrelation C(t) for " +
                 std::to_string(by_eps.size()) + " values of eps, and tau versus eps";
   fig.png = render(o, body, 1400, 560, fig);
@@ -443,8 +475,10 @@ Figure order_vs_beads(const Options& o, const Inputs& in) {
   Figure fig;
   std::string data, plot = "plot ";
   json values = json::array();
+  std::vector<Series> all;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const auto& c = curves[i];
+    all.emplace_back(c.phi_b, c.p);
     data += datablock("P" + std::to_string(i), {c.phi_b, c.p, c.error});
     plot += std::string(i ? ", " : "") + "$P" + std::to_string(i) +
             " u 1:2:3 w yerrorlines pt 7 lt " + std::to_string(i + 1) + " title " +
@@ -459,6 +493,9 @@ Figure order_vs_beads(const Options& o, const Inputs& in) {
                       {"P_error", c.error}});
   }
   fig.summary.values["curves"] = values;
+  const Anchor z = anchor(all);
+  data += z.block;
+  plot += z.clause;
   const std::string panel = o.series == "L" ? "(b)" : "(a)";
   std::string body = data + title_line(o) + "set title " +
                      quoted(panel + " polar order P = |<n_i>| vs Φ_b") +
@@ -516,6 +553,7 @@ Figure polar_correlation(const Options& o, const Inputs& in) {
   const bool in_l = std::all_of(curves.begin(), curves.end(),
                                 [](const Curve& c) { return c.length > 0; });
   json values = json::array();
+  std::vector<Series> all;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     auto& c = curves[i];
     for (std::size_t j = 0; j < c.g.size(); ++j) {
@@ -524,6 +562,7 @@ Figure polar_correlation(const Options& o, const Inputs& in) {
     }
     const auto x = in_l ? scaled(c.r, 1.0 / c.length) : c.r;
     data += datablock("G" + std::to_string(i), {x, c.g, c.e});
+    all.emplace_back(x, c.g);
     plot += std::string(i ? ", " : "") + "$G" + std::to_string(i) + " u 1:2 w lp pt 7 ps 0.6 lt " +
             std::to_string(i + 1) + " title " + quoted(state_label(c.phi_r, c.phi_b));
     // The plateau: the mean of G over the outer quarter of the range.
@@ -534,6 +573,9 @@ Figure polar_correlation(const Options& o, const Inputs& in) {
     values.push_back({{"phi_r", c.phi_r}, {"phi_b", c.phi_b}, {"plateau", plateau}});
   }
   fig.summary.values["curves"] = values;
+  const Anchor z = anchor(all);
+  data += z.block;
+  plot += z.clause;
   std::string body = data + title_line(o) +
                      "set title '(c) polar correlation G(r) = <n_i·n_j>_r'\n"
                      "set xlabel " +
@@ -616,11 +658,13 @@ Figure bands(const Options& o, const Inputs& in) {
   const auto family = [&](const std::vector<const Band*>& f, const std::string& prefix,
                           bool by_rods, std::string& profiles, std::string& speeds) {
     std::vector<double> key, vb, vbe, vr, vre;
+    std::vector<Series> shown;
     profiles = "plot ";
     for (std::size_t i = 0; i < f.size(); ++i) {
       const Band& b = *f[i];
       const std::string name = prefix + std::to_string(i);
       data += datablock(name, {b.x, b.phi_r});
+      shown.emplace_back(b.x, b.phi_r);
       const double k = by_rods ? b.state->target_phi_r() : b.state->target_phi_b();
       profiles += std::string(i ? ", " : "") + "$" + name + " u 1:2 w l lt " +
                   std::to_string(i + 1) + " title " +
@@ -633,27 +677,36 @@ Figure bands(const Options& o, const Inputs& in) {
     }
     if (f.empty())
       profiles += "NaN notitle";
-    data += datablock(prefix + "V", {key, vb, vbe, vr, vre});
+    const Anchor zp = anchor(shown), zs = anchor({{key, vb}, {key, vr}});
+    profiles += zp.clause;
+    data += zp.block + zs.block + datablock(prefix + "V", {key, vb, vbe, vr, vre});
     speeds = "plot $" + prefix + "V u 1:2:3 w yerrorlines pt 7 title 'v_{band}', $" + prefix +
-             "V u 1:4:5 w yerrorlines pt 5 title 'v_r'";
+             "V u 1:4:5 w yerrorlines pt 5 title 'v_r'" + zs.clause;
   };
   std::string d_plot, e_plot, f_plot, g_plot;
   family(total, "T", true, d_plot, e_plot);
   family(rods, "R", false, f_plot, g_plot);
   const std::string xl = "set xlabel 'x / l (band centre at 0, moving to +x)'\n";
+  const Anchor za = anchor({{a.x, a.phi_r_scaled}, {a.x, a.p_par}}),
+               zb = anchor({{bc.x, bc.phi_r_scaled}, {bc.x, bc.phi_b_scaled}}),
+               zc = anchor({{bc.x, bc.p_par}, {bc.x, bc.v_par}});
+  data += za.block + zb.block + zc.block;
   std::string body = data + multiplot(o, 2, 4) + "set grid\nset key top left font ',9'\n" + xl;
   body += "set title " + quoted("(a) " + state_label(a.state->target_phi_r(),
                                                      a.state->target_phi_b())) +
           "\nset ylabel 'φ_r / max, P'\n"
           "plot $A u 1:2 w l lw 2 title 'φ_r/max', $A u 1:3 w l title 'P_x', $A u 1:4 w l "
-          "title 'P_y'\n";
+          "title 'P_y'" +
+          za.clause + "\n";
   body += "set title " +
           quoted("(b) " + state_label(bc.state->target_phi_r(), bc.state->target_phi_b())) +
           "\nset ylabel 'φ / max'\n"
-          "plot $B u 1:2 w l lw 2 title 'φ_r/max', $B u 1:3 w l lw 2 title 'φ_b/max'\n";
+          "plot $B u 1:2 w l lw 2 title 'φ_r/max', $B u 1:3 w l lw 2 title 'φ_b/max'" +
+          zb.clause + "\n";
   body += "set title '(c) rods P and beads V (as in b)'\nset ylabel 'P, V'\n"
           "plot $B u 1:4 w l title 'P_x', $B u 1:5 w l title 'P_y', $B u 1:6 w l dt 2 title "
-          "'V_x', $B u 1:7 w l dt 2 title 'V_y'\n";
+          "'V_x', $B u 1:7 w l dt 2 title 'V_y'" +
+          zc.clause + "\n";
   body += "set title " + quoted("(d) φ_r(x) at Φ_r + Φ_b = " + fixed(o.band_total, 2)) +
           "\nset ylabel 'φ_r(x)'\n" + d_plot + "\n";
   body += "set xlabel 'Φ_r'\nset ylabel 'speed (mm/s)'\nset title " +
@@ -749,6 +802,8 @@ Figure sound_spectra(const Options& o, const Inputs& in) {
   Figure fig;
   std::string data, plot_a = "plot ", plot_c = "plot ";
   json values = json::array();
+  std::vector<Series> spectra, statics;
+  std::vector<bool> heat_finite;
   for (std::size_t d = 0; d < dirs.size(); ++d) {
     const Direction& x = dirs[d];
     if (x.k.empty() || x.nomega != omega.size())
@@ -760,6 +815,9 @@ Figure sound_spectra(const Options& o, const Inputs& in) {
         j = i;
     const std::vector<double> sj(x.s.begin() + j * x.nomega, x.s.begin() + (j + 1) * x.nomega);
     data += datablock("S" + std::to_string(d), {omega, sj});
+    spectra.emplace_back(omega, sj);
+    statics.emplace_back(x.q, x.s0);
+    heat_finite.push_back(std::any_of(x.s.begin(), x.s.end(), [](double v) { return v > 0; }));
     const std::string lt = std::to_string(d + 1);
     plot_a += std::string(d ? ", " : "") + "$S" + std::to_string(d) + " u 1:2 w l lt " + lt +
               " title " + quoted(theta_text(x.theta) + ", k = " + sig(x.k[j], 3));
@@ -786,9 +844,15 @@ Figure sound_spectra(const Options& o, const Inputs& in) {
   }
   flock_summary(r, fig);
   fig.summary.values["directions"] = values;
+  const Anchor za = anchor(spectra, false, true), zc = anchor(statics, true, true);
+  data += za.block + zc.block;
+  plot_a += za.clause;
+  plot_c += zc.clause;
   std::string map;
+  bool map_finite = false;
   if (r.has("/map/S0")) {
     const auto s0 = r.doubles("/map/S0");
+    map_finite = std::any_of(s0.begin(), s0.end(), [](double v) { return v > 0; });
     const int m = static_cast<int>(r.number("/map", "k_max")), side = 2 * m + 1;
     map = "$M << EOD\n";
     for (int row = 0; row < side; ++row) {
@@ -808,18 +872,19 @@ Figure sound_spectra(const Options& o, const Inputs& in) {
   body += "set title '(c) S_0(q)'\nset xlabel 'q (mm^{-1})'\nset ylabel 'S_0(q)'\n"
           "set logscale xy\nset key bottom left font ',9'\n" +
           plot_c + "\nunset logscale\nunset grid\n";
+  // An image whose values are all undefined has no colour range: pin one.
+  const auto cb = [](bool finite) { return std::string(finite ? "" : "set cbrange [0:1]\n"); };
   if (!map.empty())
     body += "set title '(b) log_{10} S_0(q), lab frame'\nset xlabel 'm (q_x L / 2π)'\n"
-            "set ylabel 'n (q_y L / 2π)'\nset size ratio -1\nset palette rgb 33,13,10\n"
-            "plot $M u 1:2:3 w image notitle\nset size noratio\n";
+            "set ylabel 'n (q_y L / 2π)'\nset size ratio -1\nset palette rgb 33,13,10\n" +
+            cb(map_finite) + "plot $M u 1:2:3 w image notitle\nset size noratio\nset cbrange [*:*]\n";
   else
-    body += "set title '(b) no S_0 map (--map-k 0)'\nunset border\nunset tics\n"
-            "plot NaN notitle\nset border\nset tics\n";
+    body += "set multiplot next\n";
   body += "set palette rgb 33,13,10\n";
   for (std::size_t d = 0; d < dirs.size() && d < 3; ++d)
     body += "set title " + quoted("(b) log_{10} S(q, ω), " + theta_text(dirs[d].theta)) +
-            "\nset xlabel 'ω (rad/s)'\nset ylabel 'k (q ≈ k 2π/L)'\nplot $H" +
-            std::to_string(d) + " u 1:2:3 w image notitle\n";
+            "\nset xlabel 'ω (rad/s)'\nset ylabel 'k (q ≈ k 2π/L)'\n" + cb(heat_finite[d]) +
+            "plot $H" + std::to_string(d) + " u 1:2:3 w image notitle\nset cbrange [*:*]\n";
   fig.caption = "Fig. 6: transverse orientation structure factors S(q, omega) and S0(q)";
   fig.png = render(o, body, 1700, 1000, fig);
   return fig;
@@ -832,10 +897,14 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
   std::string data, body;
   json values = json::array();
   const std::size_t nd = std::min<std::size_t>(dirs.size(), 3);
+  std::vector<Anchor> z_omega, z_width;
   for (std::size_t d = 0; d < nd; ++d) {
     const Direction& x = dirs[d];
     data += datablock("W" + std::to_string(d),
                       {x.q, x.fw_omega, scaled(x.bw_omega, -1.0), x.fw_width, x.bw_width});
+    z_omega.push_back(anchor({{x.q, x.fw_omega}, {x.q, scaled(x.bw_omega, -1.0)}}));
+    z_width.push_back(anchor({{x.q, x.fw_width}, {x.q, x.bw_width}}, true, true));
+    data += z_omega.back().block + z_width.back().block;
     fig.summary.add("beta (width ~ q^beta), " + theta_text(x.theta) +
                         ", along +q / along -q (paper: 1.6 at 0°; 0.6, 0.9 at 60°; 0.6 at 90°)",
                     with_error(x.beta_f, x.beta_f_error) + " / " +
@@ -857,11 +926,12 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
       theta.push_back(angle[i] + std::numbers::pi);
       speed.push_back(std::abs(bw[i]));
     }
-    data += datablock("V", {theta, speed});
+    const Anchor zv = anchor({{theta, speed}});
+    data += datablock("V", {theta, speed}) + zv.block;
     polar = "set title '(d) v_s(θ) = ω_p/q at the polar k (mm/s)'\nunset xlabel\nunset ylabel\n"
             "set polar\nset angles radians\nset size square\nunset xtics\nunset ytics\n"
             "set border 0\nset raxis\nset rtics\nset grid polar\n"
-            "plot $V u 1:2 w p pt 7 title 'v_s'\nunset polar\nset size nosquare\nset border\n"
+            "plot $V u 1:2 w p pt 7 title 'v_s'" + zv.clause + "\nunset polar\nset size nosquare\nset border\n"
             "set xtics\nset ytics\nunset raxis\nunset rtics\nset grid nopolar\n";
     const auto at = [&](double target) {
       std::size_t best = 0;
@@ -887,7 +957,7 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
                                   theta_text(dirs[d].theta)) +
             "\nset xlabel 'q (mm^{-1})'\nset ylabel 'ω_p (rad/s)'\nplot $W" + std::to_string(d) +
             " u 1:2 w lp pt 7 title 'along +q', $W" + std::to_string(d) +
-            " u 1:3 w lp pt 5 title 'along −q'\n";
+            " u 1:3 w lp pt 5 title 'along −q'" + z_omega[d].clause + "\n";
   for (std::size_t d = nd; d < 3; ++d)
     body += "set multiplot next\n";
   body += polar.empty() ? "set multiplot next\n" : polar;
@@ -899,7 +969,8 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
             std::to_string(d) + " u 1:4 w p pt 7 title " +
             quoted("+q: β = " + with_error(x.beta_f, x.beta_f_error)) + ", $W" +
             std::to_string(d) + " u 1:5 w p pt 5 title " +
-            quoted("−q: β = " + with_error(x.beta_b, x.beta_b_error)) + "\nunset logscale\n";
+            quoted("−q: β = " + with_error(x.beta_b, x.beta_b_error)) + z_width[d].clause +
+            "\nunset logscale\n";
   }
   fig.caption = "Fig. 7: peak positions omega_p(q), widths and the polar plot of v_s(theta)";
   fig.png = render(o, body, 1900, 900, fig);
@@ -917,6 +988,7 @@ Figure number_fluctuations(const Options& o, const Inputs& in) {
   Figure fig;
   std::string data, plot = "plot ";
   json values = json::array();
+  std::vector<Series> all;
   for (std::size_t i = 0; i < rs.size(); ++i) {
     const Result& r = *rs[i];
     const State* s = in.state_of(r);
@@ -936,6 +1008,7 @@ Figure number_fluctuations(const Options& o, const Inputs& in) {
       md += " (" + (tag.empty() ? "" : tag + ", ") + "rb-phase: " + p + ")";
     }
     data += datablock("N" + std::to_string(i), {n, y, ye});
+    all.emplace_back(n, y);
     plot += std::string(i ? ", " : "") + "$N" + std::to_string(i) +
             " u 1:2:3 w yerrorlines pt 7 lt " + std::to_string(i + 1) + " title " +
             quoted(label + ": a = " + with_error(a, ae));
@@ -944,6 +1017,9 @@ Figure number_fluctuations(const Options& o, const Inputs& in) {
     values.push_back({{"label", md}, {"exponent", a}, {"exponent_error", ae}, {"tag", tag}});
   }
   fig.summary.values["states"] = values;
+  const Anchor z = anchor(all, true, true);
+  data += z.block;
+  plot += z.clause;
   std::string body = data + title_line(o) +
                      "set title '(a) number fluctuations of the rods in centred sub-boxes'\n"
                      "set xlabel '<N>'\nset ylabel 'ΔN / <N>^{1/2}'\nset logscale xy\n"
@@ -1014,13 +1090,16 @@ Figure density_autocorr(const Options& o, const Inputs& in) {
   fig.summary.add("best fit by AIC (paper: two exponentials)", best.empty() ? "none" : best);
   values["best"] = best;
   fig.summary.values["fits"] = values;
-  std::string body = datablock("C", columns) + multiplot(o, 1, 2) + "set grid\n" +
+  const Anchor zl = anchor({{lag, c}}), zs = anchor({{lag, c}}, false, true);
+  std::string body = datablock("C", columns) + zl.block + zs.block + multiplot(o, 1, 2) +
+                     "set grid\n" +
                      "set xlabel 't (s)'\nset ylabel 'C_σ(t) / C_σ(0)'\nset key top right "
                      "font ',9'\nset title 'C_σ(t) / C_σ(0), linear'\nplot $C u 1:2 w p pt 7 ps "
                      "0.6 title 'data'" +
-                     curves + "\nset logscale y\nset title 'semi-log'\nset yrange [1e-3:1.2]\n"
-                              "plot $C u 1:2 w p pt 7 ps 0.6 title 'data'" +
-                     curves + "\n";
+                     curves + zl.clause +
+                     "\nset logscale y\nset title 'semi-log'\nset yrange [1e-3:1.2]\n"
+                     "plot $C u 1:2 w p pt 7 ps 0.6 title 'data'" +
+                     curves + zs.clause + "\n";
   fig.caption = "Fig. 9: rod-density autocorrelation C_sigma(t)/C_sigma(0) with four fits";
   fig.png = render(o, body, 1400, 560, fig);
   return fig;
@@ -1036,6 +1115,7 @@ Figure order_time(const Options& o, const Inputs& in) {
   Figure fig;
   std::string data, plot = "plot ";
   json values = json::array();
+  std::vector<Series> all;
   int i = 0;
   for (const Result* r : rs)
     for (std::size_t k = 0; k < r->count("/runs/"); ++k, ++i) {
@@ -1053,6 +1133,7 @@ Figure order_time(const Options& o, const Inputs& in) {
                   std::to_string(s->seed) + (s->initial != "random" ? std::string(", ") + s->initial : std::string())
             : label;
       data += datablock("P" + std::to_string(i), {t, p});
+      all.emplace_back(t, p);
       plot += std::string(i ? ", " : "") + "$P" + std::to_string(i) + " u 1:2 w l lt " +
               std::to_string(i + 1) + " title " + quoted(label);
       const auto lowest = std::min_element(p.begin(), p.end()) - p.begin();
@@ -1069,6 +1150,9 @@ Figure order_time(const Options& o, const Inputs& in) {
                         {"P_final", p.back()}});
     }
   fig.summary.values["runs"] = values;
+  const Anchor z = anchor(all);
+  data += z.block;
+  plot += z.clause;
   std::string body = data + title_line(o) +
                      "set title 'P(t) from all rods aligned along +x, everything at rest'\n"
                      "set xlabel 't (s)'\nset ylabel 'P(t)'\nset yrange [0:1.05]\n"

@@ -302,6 +302,32 @@ TEST(FigureCommand, SnapshotPanelsAreTiledToScale) {
     fs::remove(f);
 }
 
+TEST(FigureCommand, NothingToPlotStillGivesAFigure) {
+  // gnuplot aborts a whole script on a panel without a plottable point; a short run gives such
+  // panels (no finite Delta N, or none positive on the log axes), so each panel carries an anchor.
+  REQUIRE_GNUPLOT();
+  const auto t = write_trajectory(4, 0, 30, 0.05, 0);
+  const std::string res = synthetic::temp_path("fig-nan.h5");
+  {
+    const double nan = std::nan("");
+    ResultWriter w(res, "number-fluctuations", "{}", {t});
+    w.dataset("/mean_N", std::vector<double>{0, 0.5, nan}, "1");
+    w.dataset("/delta_N_over_sqrt_mean_N", std::vector<double>{nan, -1, nan}, "1");
+    w.dataset("/delta_N_error", std::vector<double>{nan, nan, nan}, "1");
+    w.parameter("exponent", nan);
+    w.parameter("exponent_error", nan);
+    w.parameter("frames", std::int64_t{1});
+    w.commit();
+  }
+  const auto out = out_path("fig-nan-out.h5");
+  synthetic::call_command(figure::run_command,
+                          {"--figure", "number-fluctuations", "--in", res, "--in", t, "--out", out});
+  EXPECT_TRUE(is_png(read_bytes(out, "/figure/png")));
+  EXPECT_NE(read_bytes(out, "/figure/summary").find("| n/a (1 frames) |"), std::string::npos);
+  for (const auto& f : {t, res, out})
+    fs::remove(f);
+}
+
 TEST(FigureCommand, BadInputsWriteNothing) {
   const auto t = write_trajectory(4, 0, 30, 0.05, 0);
   const auto out = out_path("fig-bad.h5");
