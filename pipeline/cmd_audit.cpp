@@ -226,39 +226,22 @@ int audit(const std::string& target, bool all, const CommonOptions& common) {
 } // namespace
 
 int audit_main(int argc, char** argv) {
-  Arguments args(argc, argv);
   CommonOptions common;
   std::string target;
   bool all = false;
-  try {
-    while (!args.done()) {
-      if (args.take_common(common))
-        continue;
-      const std::string arg = args.next();
-      if (arg == "--help" || arg == "-h") {
-        std::fputs(kHelp, stdout);
-        return 0;
-      }
-      if (arg == "--all")
-        all = true;
-      else if (!arg.empty() && arg[0] == '-')
-        throw std::invalid_argument("unknown option '" + arg + "'");
-      else if (target.empty())
-        target = arg;
-      else
-        throw std::invalid_argument("unexpected argument '" + arg + "'");
-    }
-    if (target.empty() == !all)
-      throw std::invalid_argument("give one TARGET or --all");
-  } catch (const std::exception& error) {
-    return usage_error("audit", error.what(), kHelp);
-  }
-  try {
-    return audit(target, all, common);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "rodbead audit: %s\n", error.what());
-    return kExitFailed;
-  }
+  return command_main(
+      "audit", kHelp, argc, argv, common,
+      [&](Arguments&, const std::string& arg) {
+        if (arg == "--all")
+          all = true;
+        else
+          take_operand(target, arg);
+      },
+      [&] {
+        if (target.empty() == !all)
+          throw std::invalid_argument("give one TARGET or --all");
+      },
+      [&] { return audit(target, all, common); });
 }
 
 } // namespace rodbead::pipeline

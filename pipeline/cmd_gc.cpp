@@ -1,10 +1,6 @@
 // rodbead gc: removes stored outputs that none of the given workflows (under any of their presets)
 // refers to, stored files the index does not name, and temporary files no runner is writing. It
 // always says what it removes; without --yes it removes nothing.
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -65,15 +61,6 @@ std::string key_of(const fs::path& file) {
   return name.substr(0, name.find('.'));
 }
 
-bool lock_is_held(const std::string& path) {
-  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    return false;
-  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0;
-  close(fd);
-  return held;
-}
-
 int gc(const std::vector<std::string>& workflows, bool yes, const CommonOptions& common) {
   Index index(common.results_dir);
   std::set<std::string> keep;
@@ -129,37 +116,24 @@ int gc(const std::vector<std::string>& workflows, bool yes, const CommonOptions&
 } // namespace
 
 int gc_main(int argc, char** argv) {
-  Arguments args(argc, argv);
   CommonOptions common;
   std::vector<std::string> workflows;
   bool yes = false;
-  try {
-    while (!args.done()) {
-      if (args.take_common(common))
-        continue;
-      const std::string arg = args.next();
-      if (arg == "--help" || arg == "-h") {
-        std::fputs(kHelp, stdout);
-        return 0;
-      }
-      if (arg == "--yes")
-        yes = true;
-      else if (!arg.empty() && arg[0] == '-')
-        throw std::invalid_argument("unknown option '" + arg + "'");
-      else
-        workflows.push_back(arg);
-    }
-    if (workflows.empty())
-      throw std::invalid_argument("name the workflows whose outputs to keep");
-  } catch (const std::exception& error) {
-    return usage_error("gc", error.what(), kHelp);
-  }
-  try {
-    return gc(workflows, yes, common);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "rodbead gc: %s\n", error.what());
-    return kExitFailed;
-  }
+  return command_main(
+      "gc", kHelp, argc, argv, common,
+      [&](Arguments&, const std::string& arg) {
+        if (arg == "--yes") {
+          yes = true;
+        } else {
+          reject_option(arg);
+          workflows.push_back(arg);
+        }
+      },
+      [&] {
+        if (workflows.empty())
+          throw std::invalid_argument("name the workflows whose outputs to keep");
+      },
+      [&] { return gc(workflows, yes, common); });
 }
 
 } // namespace rodbead::pipeline

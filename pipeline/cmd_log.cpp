@@ -62,42 +62,27 @@ int print_log(const LogFilter& filter, const CommonOptions& common) {
 } // namespace
 
 int log_main(int argc, char** argv) {
-  Arguments args(argc, argv);
   CommonOptions common;
   LogFilter filter;
-  try {
-    while (!args.done()) {
-      if (args.take_common(common))
-        continue;
-      const std::string arg = args.next();
-      if (arg == "--help" || arg == "-h") {
-        std::fputs(kHelp, stdout);
-        return 0;
-      }
-      if (arg == "--stage")
-        filter.stage = args.value_of(arg);
-      else if (arg == "--kind")
-        filter.kind = args.value_of(arg);
-      else if (arg == "--run")
-        filter.run = args.value_of(arg);
-      else if (arg == "--since")
-        filter.since = args.value_of(arg);
-      else if (arg == "--until")
-        filter.until = args.value_of(arg);
-      else if (arg == "--last")
-        filter.last = std::stoll(args.value_of(arg));
-      else
-        throw std::invalid_argument("unknown argument '" + arg + "'");
-    }
-  } catch (const std::exception& error) {
-    return usage_error("log", error.what(), kHelp);
-  }
-  try {
-    return print_log(filter, common);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "rodbead log: %s\n", error.what());
-    return kExitFailed;
-  }
+  return command_main(
+      "log", kHelp, argc, argv, common,
+      [&](Arguments& args, const std::string& arg) {
+        if (arg == "--stage")
+          filter.stage = args.value_of(arg);
+        else if (arg == "--kind")
+          filter.kind = args.value_of(arg);
+        else if (arg == "--run")
+          filter.run = args.value_of(arg);
+        else if (arg == "--since")
+          filter.since = args.value_of(arg);
+        else if (arg == "--until")
+          filter.until = args.value_of(arg);
+        else if (arg == "--last")
+          filter.last = std::stoll(args.value_of(arg));
+        else
+          throw std::invalid_argument("unknown argument '" + arg + "'");
+      },
+      nullptr, [&] { return print_log(filter, common); });
 }
 
 } // namespace rodbead::pipeline

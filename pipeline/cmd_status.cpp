@@ -1,9 +1,5 @@
 // rodbead status: the state of every stage of a workflow against the cache, without running
 // anything: cached, stale (with the part of its key that changed), failed, or running elsewhere.
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <map>
 
@@ -27,15 +23,6 @@ its lock), then a summary.
 
 Exit status: 0 when the workflow is valid, 2 when it is not or on bad usage.
 )";
-
-bool lock_is_held(const std::string& path) {
-  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    return false;
-  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0;
-  close(fd);
-  return held;
-}
 
 // The exit code of the stage's last event when that event is a failure of this key.
 std::optional<std::int64_t> failed_last_time(Index& index, const PlannedStage& stage) {
@@ -94,39 +81,22 @@ int status(const std::string& file, const std::string& preset, const CommonOptio
 } // namespace
 
 int status_main(int argc, char** argv) {
-  Arguments args(argc, argv);
   CommonOptions common;
   std::string file;
   std::string preset;
-  try {
-    while (!args.done()) {
-      if (args.take_common(common))
-        continue;
-      const std::string arg = args.next();
-      if (arg == "--help" || arg == "-h") {
-        std::fputs(kHelp, stdout);
-        return 0;
-      }
-      if (arg == "--preset")
-        preset = args.value_of(arg);
-      else if (!arg.empty() && arg[0] == '-')
-        throw std::invalid_argument("unknown option '" + arg + "'");
-      else if (file.empty())
-        file = arg;
-      else
-        throw std::invalid_argument("unexpected argument '" + arg + "'");
-    }
-    if (file.empty())
-      throw std::invalid_argument("missing WORKFLOW.json");
-  } catch (const std::exception& error) {
-    return usage_error("status", error.what(), kHelp);
-  }
-  try {
-    return status(file, preset, common);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "rodbead status: %s\n", error.what());
-    return kExitFailed;
-  }
+  return command_main(
+      "status", kHelp, argc, argv, common,
+      [&](Arguments& args, const std::string& arg) {
+        if (arg == "--preset")
+          preset = args.value_of(arg);
+        else
+          take_operand(file, arg);
+      },
+      [&] {
+        if (file.empty())
+          throw std::invalid_argument("missing WORKFLOW.json");
+      },
+      [&] { return status(file, preset, common); });
 }
 
 } // namespace rodbead::pipeline

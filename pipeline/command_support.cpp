@@ -1,9 +1,12 @@
 // Shared plumbing of the pipeline commands.
 #include "command_support.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <openssl/opensslv.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <stdexcept>
 
@@ -80,6 +83,56 @@ nlohmann::json runner_info() {
 int usage_error(const char* command, const std::string& message, const char* help) {
   std::fprintf(stderr, "rodbead %s: %s\n\n%s", command, message.c_str(), help);
   return kExitUsage;
+}
+
+int command_main(const char* command, const char* help, int argc, char** argv,
+                 CommonOptions& common,
+                 const std::function<void(Arguments&, const std::string&)>& take_argument,
+                 const std::function<void()>& check_arguments, const std::function<int()>& run) {
+  Arguments args(argc, argv);
+  try {
+    while (!args.done()) {
+      if (args.take_common(common))
+        continue;
+      const std::string arg = args.next();
+      if (arg == "--help" || arg == "-h") {
+        std::fputs(help, stdout);
+        return 0;
+      }
+      take_argument(args, arg);
+    }
+    if (check_arguments)
+      check_arguments();
+  } catch (const std::exception& error) {
+    return usage_error(command, error.what(), help);
+  }
+  try {
+    return run();
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rodbead %s: %s\n", command, error.what());
+    return kExitFailed;
+  }
+}
+
+void reject_option(const std::string& arg) {
+  if (!arg.empty() && arg[0] == '-')
+    throw std::invalid_argument("unknown option '" + arg + "'");
+}
+
+void take_operand(std::string& operand, const std::string& arg) {
+  reject_option(arg);
+  if (!operand.empty())
+    throw std::invalid_argument("unexpected argument '" + arg + "'");
+  operand = arg;
+}
+
+bool lock_is_held(const std::string& path) {
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    return false;
+  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0;
+  close(fd);
+  return held;
 }
 
 } // namespace rodbead::pipeline

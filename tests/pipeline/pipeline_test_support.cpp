@@ -1,7 +1,6 @@
 // The pipeline test fixture.
 #include "pipeline_test_support.hpp"
 
-#include <hdf5.h>
 #include <sqlite3.h>
 
 #include <cstdio>
@@ -9,6 +8,7 @@
 #include <fstream>
 
 #include "pipeline_commands.hpp"
+#include "stand_ins/h5_values.hpp"
 
 namespace rodbead::pipeline::testing {
 namespace fs = std::filesystem;
@@ -119,21 +119,12 @@ std::int64_t PipelineTest::query_integer(const std::string& sql) const {
 }
 
 std::vector<double> PipelineTest::read_values(const std::string& file) const {
-  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (h5 < 0) {
-    ADD_FAILURE() << "cannot open " << file;
+  try {
+    return stand_in::read_values(file);
+  } catch (const std::runtime_error& error) {
+    ADD_FAILURE() << error.what();
     return {};
   }
-  const hid_t dataset = H5Dopen2(h5, "values", H5P_DEFAULT);
-  const hid_t space = H5Dget_space(dataset);
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(space, &n, nullptr);
-  std::vector<double> values(n);
-  H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
-  H5Sclose(space);
-  H5Dclose(dataset);
-  H5Fclose(h5);
-  return values;
 }
 
 std::string PipelineTest::stored_file(const std::string& stage) const {

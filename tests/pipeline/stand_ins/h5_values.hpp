@@ -1,6 +1,6 @@
 #pragma once
 // The one-dataset HDF5 files the stand-in stages exchange: /values (f64 [n]) and a root attribute
-// "provenance" holding a JSON text. Header-only; used only by the test stand-ins.
+// "provenance" holding a JSON text. Header-only; used by the test stand-ins and the fixture.
 #include <hdf5.h>
 
 #include <csignal>
