@@ -2,10 +2,12 @@
 // time-dependent dataset is extendible along T with one frame per chunk, as the engine writes them.
 #include "synthetic_h5md.hpp"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
@@ -312,6 +314,13 @@ void call_command(const std::function<void(int, const char* const*)>& command,
   for (const auto& a : args)
     argv.push_back(a.c_str());
   command(static_cast<int>(argv.size()), argv.data());
+}
+
+int run_tool(const std::string& tool, const std::string& args) {
+  const auto self = std::filesystem::read_symlink("/proc/self/exe");
+  const auto exe = self.parent_path().parent_path() / "bin" / tool;
+  const int status = std::system((exe.string() + " " + args + " >/dev/null").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 std::vector<double> read_dataset(const std::string& path, const std::string& dataset) {

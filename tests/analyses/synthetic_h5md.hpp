@@ -2,7 +2,8 @@
 // A small writer of synthetic trajectories in exactly the layout of docs/h5md.md, so that every
 // analysis can be tested on inputs with known answers (aligned rods, random headings, planted
 // rotational diffusion, Poisson positions) without running the engine. Frames are appended one at
-// a time, so benchmarks can write files larger than memory.
+// a time, so benchmarks can write files larger than memory. Also what the analysis tests share to
+// run a command or an executable and read its result back.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -59,6 +60,11 @@ void remove_object(const std::string& path, const std::string& object);
 // Calls an analysis command (e.g. order::run_command) with argv = {"rb-test", args...}.
 void call_command(const std::function<void(int, const char* const*)>& command,
                   const std::vector<std::string>& args);
+
+// Runs build/bin/<tool> (beside this test's build/tests folder) with `args` (appended to the
+// shell command line), its standard output discarded, and returns its exit status (-1 when it
+// did not exit normally).
+int run_tool(const std::string& tool, const std::string& args);
 
 // Reading back an analysis result: a whole dataset, and a numeric or string attribute.
 std::vector<double> read_dataset(const std::string& path, const std::string& dataset);

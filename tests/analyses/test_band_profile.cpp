@@ -11,7 +11,6 @@
 //  - V inside is along the motion, V_x = 1 at its maximum by construction.
 // The executable recovers them end to end and writes nothing when too few frames are selected.
 #include <gtest/gtest.h>
-#include <hdf5.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -29,34 +28,8 @@ namespace bp = rodbead::analyses::band;
 
 namespace {
 
-int run_tool(const std::string& tool, const std::string& args) {
-  const auto self = std::filesystem::read_symlink("/proc/self/exe");
-  const auto exe = self.parent_path().parent_path() / "bin" / tool;
-  const int status = std::system((exe.string() + " " + args + " >/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<double> read_doubles(const std::string& file, const std::string& path) {
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
-  const hid_t s = H5Dget_space(d);
-  std::vector<double> out(H5Sget_simple_extent_npoints(s));
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
-  H5Sclose(s);
-  H5Dclose(d);
-  H5Fclose(f);
-  return out;
-}
-
-double read_attribute(const std::string& file, const std::string& name) {
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t a = H5Aopen(f, name.c_str(), H5P_DEFAULT);
-  double v = NAN;
-  H5Aread(a, H5T_NATIVE_DOUBLE, &v);
-  H5Aclose(a);
-  H5Fclose(f);
-  return v;
-}
+using synthetic::read_dataset;
+using synthetic::run_tool;
 
 constexpr double kL = 90, kWidth = 18, kBandSpeed = 3, kRodSpeed = 2, kDt = 0.5;
 
@@ -120,14 +93,15 @@ TEST(BandPositions, FollowAPointBandAcrossThePeriodicBoundary) {
 TEST(RbBandProfile, RecoversAPlantedTravellingBand) {
   const std::string in = planted_band(40), out = synthetic::temp_path("band-out.h5");
   ASSERT_EQ(run_tool("rb-band-profile", "--in " + in + " --out " + out), 0);
-  EXPECT_NEAR(read_attribute(out, "v_band"), kBandSpeed, 0.1);
-  EXPECT_EQ(read_attribute(out, "band_sign"), -1.0);
-  EXPECT_NEAR(read_attribute(out, "band_width"), kWidth, 4.5);
+  EXPECT_NEAR(synthetic::read_number_attribute(out, "/", "v_band"), kBandSpeed, 0.1);
+  EXPECT_EQ(synthetic::read_number_attribute(out, "/", "band_sign"), -1.0);
+  EXPECT_NEAR(synthetic::read_number_attribute(out, "/", "band_width"), kWidth, 4.5);
   const double n_band = 600 / (kWidth * kL), n_bg = 300 / (kL * kL);
   const double f = n_band / (n_band + n_bg);
-  EXPECT_NEAR(read_attribute(out, "v_r"), kRodSpeed * f, 0.05 * kRodSpeed * f);
-  const auto P = read_doubles(out, "/P"), V = read_doubles(out, "/V");
-  const auto inside = read_doubles(out, "/inside"), scaled = read_doubles(out, "/phi_r_scaled");
+  EXPECT_NEAR(synthetic::read_number_attribute(out, "/", "v_r"), kRodSpeed * f,
+              0.05 * kRodSpeed * f);
+  const auto P = read_dataset(out, "/P"), V = read_dataset(out, "/V");
+  const auto inside = read_dataset(out, "/inside"), scaled = read_dataset(out, "/phi_r_scaled");
   double top = 0;
   int inside_columns = 0;
   for (std::size_t x = 0; x < inside.size(); ++x) {

@@ -8,7 +8,6 @@
 //    gives C(t) = (-1)^t / l^4 exactly (l = 9 mm, the default 2 rod lengths), to 1e-12;
 //  - a lag longer than the run is an error and writes nothing.
 #include <gtest/gtest.h>
-#include <hdf5.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -25,24 +24,8 @@ namespace da = rodbead::analyses::density_autocorr;
 
 namespace {
 
-int run_tool(const std::string& tool, const std::string& args) {
-  const auto self = std::filesystem::read_symlink("/proc/self/exe");
-  const auto exe = self.parent_path().parent_path() / "bin" / tool;
-  const int status = std::system((exe.string() + " " + args + " >/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<double> read_doubles(const std::string& file, const std::string& path) {
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
-  const hid_t s = H5Dget_space(d);
-  std::vector<double> out(H5Sget_simple_extent_npoints(s));
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
-  H5Sclose(s);
-  H5Dclose(d);
-  H5Fclose(f);
-  return out;
-}
+using synthetic::read_dataset;
+using synthetic::run_tool;
 
 const da::ModelFit& model(const std::vector<da::ModelFit>& fits, const std::string& name) {
   for (const auto& f : fits)
@@ -119,7 +102,7 @@ TEST(RbDensityAutocorr, CheckerboardGivesTheAnalyticAlternatingCorrelation) {
     }
   }
   ASSERT_EQ(run_tool("rb-density-autocorr", "--in " + in + " --out " + out + " --max-lag 10"), 0);
-  const auto c = read_doubles(out, "/C"), lag = read_doubles(out, "/lag");
+  const auto c = read_dataset(out, "/C"), lag = read_dataset(out, "/lag");
   ASSERT_EQ(c.size(), 11u);
   for (std::size_t k = 0; k < c.size(); ++k) {
     EXPECT_NEAR(c[k], (k % 2 == 0 ? 1.0 : -1.0) / std::pow(9.0, 4), 1e-12);

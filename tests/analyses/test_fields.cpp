@@ -4,7 +4,6 @@
 // only and half the time-averaged density; and the executable writes nothing and exits non-zero
 // on a file that is not a trajectory, a missing dataset, or an unknown option.
 #include <gtest/gtest.h>
-#include <hdf5.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -24,25 +23,8 @@ using analyses::Vec3;
 
 namespace {
 
-// Runs build/bin/<tool> (beside this test's build/tests folder) and returns its exit status.
-int run_tool(const std::string& tool, const std::string& args) {
-  const auto self = std::filesystem::read_symlink("/proc/self/exe");
-  const auto exe = self.parent_path().parent_path() / "bin" / tool;
-  const int status = std::system((exe.string() + " " + args + " >/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<double> read_doubles(const std::string& file, const std::string& path) {
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
-  const hid_t s = H5Dget_space(d);
-  std::vector<double> out(H5Sget_simple_extent_npoints(s));
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
-  H5Sclose(s);
-  H5Dclose(d);
-  H5Fclose(f);
-  return out;
-}
+using synthetic::read_dataset;
+using synthetic::run_tool;
 
 // 10 x 10 rods on a lattice (one per 4.5 mm cell of a 45 mm box), all heading at `angle`, and
 // 400 beads (four per cell) moving with (3, -1) mm/s; two frames.
@@ -117,8 +99,8 @@ TEST(RbFields, WritesTheAnalyticFieldsOfAnAlignedLattice) {
   const double angle = 2.0;
   const std::string in = aligned_file(angle), out = synthetic::temp_path("fields-out.h5");
   ASSERT_EQ(run_tool("rb-fields", "--in " + in + " --out " + out), 0);
-  const auto sigma = read_doubles(out, "/sigma"), p = read_doubles(out, "/p");
-  const auto rho = read_doubles(out, "/mean/rho"), v = read_doubles(out, "/mean/v");
+  const auto sigma = read_dataset(out, "/sigma"), p = read_dataset(out, "/p");
+  const auto rho = read_dataset(out, "/mean/rho"), v = read_dataset(out, "/mean/v");
   ASSERT_EQ(sigma.size(), 200u); // 2 frames x 10 x 10 (default cell: the 4.5 mm rod length)
   for (double s : sigma)
     EXPECT_NEAR(s, 1.0 / (4.5 * 4.5), 1e-12); // frame 1 shifted by L

@@ -16,7 +16,6 @@
 //    discrete-time spectrum within 1% of a Lorentzian near its peak.
 // The executable recovers the planted mode and speed end to end and writes nothing on bad input.
 #include <gtest/gtest.h>
-#include <hdf5.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -38,26 +37,10 @@ using rodbead::reader::Vec3;
 
 namespace {
 
+using synthetic::read_dataset;
+using synthetic::run_tool;
+
 constexpr double kPi = std::numbers::pi;
-
-int run_tool(const std::string& tool, const std::string& args) {
-  const auto self = std::filesystem::read_symlink("/proc/self/exe");
-  const auto exe = self.parent_path().parent_path() / "bin" / tool;
-  const int status = std::system((exe.string() + " " + args + " >/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<double> read_doubles(const std::string& file, const std::string& path) {
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
-  const hid_t s = H5Dget_space(d);
-  std::vector<double> out(H5Sget_simple_extent_npoints(s));
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
-  H5Sclose(s);
-  H5Dclose(d);
-  H5Fclose(f);
-  return out;
-}
 
 struct Lattice {
   double L;
@@ -203,9 +186,9 @@ TEST(RbStructureFactor, RecoversAPlantedSoundModeEndToEnd) {
   ASSERT_EQ(run_tool("rb-structure-factor",
                      "--in " + in + " --out " + out + " --window 48 --polar-k 0 --map-k 4"),
             0);
-  const auto s0 = read_doubles(out, "/direction_0/S0");
-  const auto omega = read_doubles(out, "/direction_0/forward_omega");
-  const auto speed = read_doubles(out, "/direction_0/forward_speed");
+  const auto s0 = read_dataset(out, "/direction_0/S0");
+  const auto omega = read_dataset(out, "/direction_0/forward_omega");
+  const auto speed = read_dataset(out, "/direction_0/forward_speed");
   ASSERT_EQ(s0.size(), 7u); // k_max = round(64 / (2 * 4.5))
   EXPECT_NEAR(s0[2], eps * eps * lat.r.size() / 4, 1e-9);
   EXPECT_LT(s0[0], 1e-20);
