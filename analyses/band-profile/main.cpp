@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis_main.hpp"
 #include "band_profile.hpp"
-#include "build_info_json.hpp"
 #include "command_line.hpp"
 #include "result_writer.hpp"
 #include "stats.hpp"
@@ -164,10 +164,7 @@ void run(int argc, const char* const* argv) {
     x.push_back((i + 0.5) * acc.grid().side() - 0.5 * L);
   std::vector<std::int64_t> inside_flags(inside.column.begin(), inside.column.end());
 
-  ResultWriter w(o.out, "band-profile",
-                 build_info_json("rb-band-profile",
-                                 {"analyses/reader", "analyses/common", "analyses/band-profile"}),
-                 {o.in});
+  ResultWriter w(o.out, "band-profile", analysis_build_info("band-profile"), {o.in});
   w.parameter("cell_mm", acc.grid().side());
   w.parameter("first", static_cast<std::int64_t>(o.first));
   w.parameter("stride", static_cast<std::int64_t>(o.stride));
@@ -202,11 +199,5 @@ void run(int argc, const char* const* argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  return rodbead::reader::run_analysis(
-      argc, argv, "rb-band-profile", kHelp,
-      [] {
-        return rodbead::build_info_json(
-            "rb-band-profile", {"analyses/reader", "analyses/common", "analyses/band-profile"});
-      },
-      run);
+  return rodbead::analyses::analysis_main(argc, argv, "band-profile", kHelp, run);
 }

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "build_info_json.hpp"
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "density_autocorr.hpp"
 #include "grid.hpp"
@@ -136,10 +136,7 @@ void run(int argc, const char* const* argv) {
   const long fit_max = o.fit_max > 0 ? o.fit_max : static_cast<long>(K - 1);
   const auto fits = da::fit_models(lag, normalised, o.fit_min * dt, fit_max * dt);
 
-  ResultWriter w(o.out, "density-autocorr",
-                 build_info_json("rb-density-autocorr", {"analyses/reader", "analyses/common",
-                                                         "analyses/density-autocorr"}),
-                 o.inputs);
+  ResultWriter w(o.out, "density-autocorr", analysis_build_info("density-autocorr"), o.inputs);
   w.parameter("cell_mm", runs.front().cell);
   w.parameter("max_lag", static_cast<std::int64_t>(K - 1));
   w.parameter("fit_min", static_cast<std::int64_t>(o.fit_min));
@@ -173,12 +170,5 @@ void run(int argc, const char* const* argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  return rodbead::reader::run_analysis(
-      argc, argv, "rb-density-autocorr", kHelp,
-      [] {
-        return rodbead::build_info_json(
-            "rb-density-autocorr",
-            {"analyses/reader", "analyses/common", "analyses/density-autocorr"});
-      },
-      run);
+  return rodbead::analyses::analysis_main(argc, argv, "density-autocorr", kHelp, run);
 }

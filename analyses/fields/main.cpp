@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "build_info_json.hpp"
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "fields.hpp"
 #include "result_writer.hpp"
@@ -103,10 +103,7 @@ void run(int argc, const char* const* argv) {
     append_vectors(f.beads.mean, v);
   }
 
-  analyses::ResultWriter w(
-      out, "fields",
-      build_info_json("rb-fields", {"analyses/reader", "analyses/common", "analyses/fields"}),
-      {in});
+  analyses::ResultWriter w(out, "fields", analyses::analysis_build_info("fields"), {in});
   w.parameter("cell_mm", grid.side());
   w.parameter("cell_requested_mm", cell);
   w.parameter("cells_per_side", static_cast<std::int64_t>(M));
@@ -134,11 +131,5 @@ void run(int argc, const char* const* argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  return rodbead::reader::run_analysis(
-      argc, argv, "rb-fields", kHelp,
-      [] {
-        return rodbead::build_info_json("rb-fields",
-                                        {"analyses/reader", "analyses/common", "analyses/fields"});
-      },
-      run);
+  return rodbead::analyses::analysis_main(argc, argv, "fields", kHelp, run);
 }

@@ -3,11 +3,11 @@
 #include "number_fluctuations.hpp"
 
 #include <algorithm>
-#include <build_info_json.hpp>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "result_writer.hpp"
 #include "stats.hpp"
@@ -37,8 +37,7 @@ chi2, dof, p_value, frames).
 )";
 
 std::string build_info() {
-  return build_info_json("rb-number-fluctuations",
-                         {"analyses/reader", "analyses/common", "analyses/number-fluctuations"});
+  return analysis_build_info("number-fluctuations");
 }
 
 std::vector<double> subbox_sides(double min_side, double max_side, std::size_t count) {

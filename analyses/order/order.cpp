@@ -3,10 +3,10 @@
 #include "order.hpp"
 
 #include <algorithm>
-#include <build_info_json.hpp>
 #include <cmath>
 #include <numeric>
 
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "geometry.hpp"
 #include "result_writer.hpp"
@@ -29,7 +29,7 @@ P_mean, P_error, run} with the runs sorted by Phi_b.
 )";
 
 std::string build_info() {
-  return build_info_json("rb-order", {"analyses/reader", "analyses/common", "analyses/order"});
+  return analysis_build_info("order");
 }
 
 double PolarVector::magnitude() const {

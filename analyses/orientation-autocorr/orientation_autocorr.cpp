@@ -2,11 +2,11 @@
 // rb-orientation-autocorr command.
 #include "orientation_autocorr.hpp"
 
-#include <build_info_json.hpp>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "result_writer.hpp"
 #include "stats.hpp"
@@ -34,8 +34,7 @@ chi2, dof, p_value).
 )";
 
 std::string build_info() {
-  return build_info_json("rb-orientation-autocorr",
-                         {"analyses/reader", "analyses/common", "analyses/orientation-autocorr"});
+  return analysis_build_info("orientation-autocorr");
 }
 
 std::vector<double> autocorrelation(const Headings& headings, std::size_t begin, std::size_t end,

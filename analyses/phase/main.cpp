@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "build_info_json.hpp"
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "phase.hpp"
 #include "result_writer.hpp"
@@ -122,10 +122,7 @@ void run(int argc, const char* const* argv) {
     box.push_back(traj.box_length());
   }
 
-  ResultWriter w(
-      out, "phase",
-      build_info_json("rb-phase", {"analyses/reader", "analyses/common", "analyses/phase"}),
-      inputs);
+  ResultWriter w(out, "phase", analysis_build_info("phase"), inputs);
   w.parameter("segregation_max", th.segregation_max);
   w.parameter("band_modulation", th.band_modulation);
   w.parameter("band_anisotropy", th.band_anisotropy);
@@ -150,11 +147,5 @@ void run(int argc, const char* const* argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  return rodbead::reader::run_analysis(
-      argc, argv, "rb-phase", kHelp,
-      [] {
-        return rodbead::build_info_json("rb-phase",
-                                        {"analyses/reader", "analyses/common", "analyses/phase"});
-      },
-      run);
+  return rodbead::analyses::analysis_main(argc, argv, "phase", kHelp, run);
 }

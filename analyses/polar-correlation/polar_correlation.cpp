@@ -2,12 +2,12 @@
 #include "polar_correlation.hpp"
 
 #include <algorithm>
-#include <build_info_json.hpp>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "result_writer.hpp"
 #include "stats.hpp"
@@ -34,8 +34,7 @@ first_frame, transient_s, r_max_mm, dr_mm.
 )";
 
 std::string build_info() {
-  return build_info_json("rb-polar-correlation",
-                         {"analyses/reader", "analyses/common", "analyses/polar-correlation"});
+  return analysis_build_info("polar-correlation");
 }
 
 void PairSums::add(const PairSums& other) {

@@ -4,7 +4,6 @@
 #include <cairo.h>
 #include <unistd.h>
 
-#include <build_info_json.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "geometry.hpp"
 
@@ -36,8 +36,7 @@ usage: rb-snapshot --in TRAJ.h5 --out IMAGE.png [options]
 )";
 
 std::string build_info() {
-  return build_info_json("rb-snapshot",
-                         {"analyses/reader", "analyses/common", "analyses/snapshot"});
+  return analysis_build_info("snapshot");
 }
 
 Rgb heading_colour(double angle) {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "build_info_json.hpp"
+#include "analysis_main.hpp"
 #include "command_line.hpp"
 #include "grid.hpp"
 #include "result_writer.hpp"
@@ -345,10 +345,7 @@ std::vector<double> fit_slice(const std::vector<double>& v, const std::vector<do
 }
 
 void write_results(const Options& o, const std::vector<Run>& runs) {
-  ResultWriter w(o.out, "structure-factor",
-                 build_info_json("rb-structure-factor", {"analyses/reader", "analyses/common",
-                                                         "analyses/structure-factor"}),
-                 o.inputs);
+  ResultWriter w(o.out, "structure-factor", analysis_build_info("structure-factor"), o.inputs);
   double window_width = 0;
   std::vector<double> omega;
   std::size_t index = 0;
@@ -444,12 +441,5 @@ void run(int argc, const char* const* argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  return rodbead::reader::run_analysis(
-      argc, argv, "rb-structure-factor", kHelp,
-      [] {
-        return rodbead::build_info_json(
-            "rb-structure-factor",
-            {"analyses/reader", "analyses/common", "analyses/structure-factor"});
-      },
-      run);
+  return rodbead::analyses::analysis_main(argc, argv, "structure-factor", kHelp, run);
 }
