@@ -53,6 +53,17 @@ inline Vec3& body_angular_velocity(const Model& m, State& s, int body) {
                          : s.beads.angular_velocity[bead_index(m, body)];
 }
 
+inline const Vec3& body_position(const Model& m, const State& s, int body) {
+  return is_rod(m, body) ? s.rods.position[body] : s.beads.position[bead_index(m, body)];
+}
+inline const Vec3& body_velocity(const Model& m, const State& s, int body) {
+  return is_rod(m, body) ? s.rods.velocity[body] : s.beads.velocity[bead_index(m, body)];
+}
+inline const Vec3& body_angular_velocity(const Model& m, const State& s, int body) {
+  return is_rod(m, body) ? s.rods.angular_velocity[body]
+                         : s.beads.angular_velocity[bead_index(m, body)];
+}
+
 // Centre of a constituent sphere (k = index within a rod; ignored for beads).
 inline Vec3 sphere_centre(const Model& m, const State& s, int body, int k) {
   if (!is_rod(m, body))

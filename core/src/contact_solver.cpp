@@ -67,9 +67,8 @@ int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
   b.inverse_mass = 1 / b.mass;
   b.inertia = body_inertia(m, s, body);
   b.inverse_inertia = body_inverse_inertia(m, s, body);
-  State& mut = const_cast<State&>(s);
-  b.v = b.v_before = body_velocity(m, mut, body);
-  b.w = b.w_before = body_angular_velocity(m, mut, body);
+  b.v = b.v_before = body_velocity(m, s, body);
+  b.w = b.w_before = body_angular_velocity(m, s, body);
   b.island = int(ws.bodies.size());
   ws.local_index[body] = int(ws.bodies.size());
   ws.bodies.push_back(b);
@@ -110,13 +109,12 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   ContactConstraint c;
   c.a = add_body(m, s, contact.body_a, ws);
   c.b = contact.body_b >= 0 ? add_body(m, s, contact.body_b, ws) : -1;
-  State& mut = const_cast<State&>(s);
   c.n = contact.normal;
   tangent_basis(c.n, c.t1, c.t2);
-  c.ra = contact.point - body_position(m, mut, contact.body_a);
+  c.ra = contact.point - body_position(m, s, contact.body_a);
   Mat3 k = body_k(ws.bodies[c.a], c.ra);
   if (c.b >= 0) {
-    c.rb = contact.point - (body_position(m, mut, contact.body_b) + contact.shift_b);
+    c.rb = contact.point - (body_position(m, s, contact.body_b) + contact.shift_b);
     k += body_k(ws.bodies[c.b], c.rb);
     ws.island_parent[find_island(ws.island_parent, c.b)] = find_island(ws.island_parent, c.a);
   } else {
@@ -230,7 +228,7 @@ double kinetic_energy(const SolverBody& b, const Vec3& v, const Vec3& w, double 
 }
 
 // Blends restitution back where it would raise an island's energy; returns the clamp count.
-std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v, std::uint64_t& violations) {
+std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v) {
   const std::size_t n = ws.bodies.size();
   ws.island_energy_before.assign(n, 0);
   ws.island_energy_compressed.assign(n, 0);
@@ -254,8 +252,6 @@ std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v, std::uint64_t& vi
     const double a = ws.island_a[i], b = ws.island_b[i];
     const double e2 = e1 + a + 0.5 * b;
     double s = 1;
-    if (e1 > e0 * (1 + 1e-12))
-      ++violations;
     if (e2 > e0 * (1 + 1e-12) && b > 0) {
       const double room = std::max(0.0, e0 - e1);
       s = std::clamp((-a + std::sqrt(std::max(0.0, a * a + 2 * b * room))) / b, 0.0, 1.0);
@@ -301,7 +297,7 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
                                       [](const auto& c) { return c.restitution_target > 0; });
   if (any_impact)
     report.sweeps += run_sweeps(m, ws, wall_v, true);
-  report.energy_clamps = guard_energy(ws, wall_v, report.energy_violations);
+  report.energy_clamps = guard_energy(ws, wall_v);
 
   for (const auto& c : ws.constraints)
     if (relative_velocity(ws, c, wall_v).dot(c.n) < -m.velocity_tolerance)

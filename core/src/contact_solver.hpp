@@ -46,7 +46,6 @@ struct SolveReport {
   int sweeps = 0;               // compression + restitution sweeps
   std::uint64_t unresolved = 0; // contacts still approaching faster than the tolerance
   std::uint64_t energy_clamps = 0;
-  std::uint64_t energy_violations = 0; // compression alone ended above the initial energy
 };
 
 // Resolves velocities for `contacts` at wall velocity `wall_velocity` (base, lid and side walls

@@ -134,12 +134,11 @@ Push contact_push(const Model& m, const State& s, const Contact& c, double base_
   const Geometry g = current_geometry(m, s, c, base_z, lid_z);
   if (g.gap >= -kResolved)
     return {false, {}, {}, {}};
-  State& mut = const_cast<State&>(s);
-  const Vec3 ra = g.point - body_position(m, mut, c.body_a);
+  const Vec3 ra = g.point - body_position(m, s, c.body_a);
   double w = generalised_inverse_mass(m, s, c.body_a, ra, g.n);
   Vec3 rb = Vec3::Zero();
   if (c.body_b >= 0) {
-    rb = g.point - (body_position(m, mut, c.body_b) + c.shift_b);
+    rb = g.point - (body_position(m, s, c.body_b) + c.shift_b);
     w += generalised_inverse_mass(m, s, c.body_b, rb, g.n);
   }
   return {true, ra, rb, (-g.gap / w) * g.n};

@@ -51,6 +51,55 @@ void init_workspace(const Model& m, Workspace& ws) {
   init_neighbour_list(m, ws.neighbours);
 }
 
+// Stage 1: free flight of the species the scene has.
+void fly(const Model& m, State& s) {
+  if (m.rod_count) {
+    free_flight_rods(m, s.rods, m.dt);
+    s.work.rod_flights += m.rod_count;
+  }
+  if (m.bead_count) {
+    free_flight_beads(m, s.beads, m.dt);
+    s.work.bead_flights += m.bead_count;
+  }
+}
+
+// Stage 5: the narrow phase, with its work counted.
+void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z) {
+  ContactCounts counts;
+  find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, ws.contacts, counts);
+  s.work.pair_checks += counts.pair_checks;
+  s.work.plate_checks += counts.plate_checks;
+  s.work.lid_checks += counts.lid_checks;
+  s.work.boundary_checks += counts.boundary_checks;
+  s.work.full_pair_passes = ws.neighbours.full_passes;
+}
+
+// Stages 6-8: impulses, noise, overlap projection, and their diagnostics.
+void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_z,
+             StageTimes& times) {
+  SolveReport report;
+  {
+    StageTimer t(times.solve);
+    report = solve_contacts(m, s, ws.contacts, m.base_velocity(s.time), ws.solver);
+  }
+  {
+    StageTimer t(times.noise);
+    s.work.noise_draws += apply_plate_noise(m, s, ws.contacts, ws.solver.constraints, ws.noise);
+  }
+  double overlap;
+  {
+    StageTimer t(times.projection);
+    overlap = project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps, ws.projection);
+  }
+  Diagnostics& d = s.diagnostics;
+  d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
+  d.unresolved_contacts += report.unresolved;
+  d.max_solver_sweeps = std::max(d.max_solver_sweeps, report.sweeps);
+  d.contact_steps += ws.contacts.size();
+  d.energy_clamps += report.energy_clamps;
+  s.work.solver_sweeps += std::uint64_t(report.sweeps);
+}
+
 } // namespace
 
 Simulator::Simulator(Model model) : Simulator(model, make_initial_state(model)) {}
@@ -69,13 +118,10 @@ void Simulator::step() {
   Workspace& ws = *ws_;
   {
     StageTimer t(times_.free_flight);
-    if (m.rod_count)
-      free_flight_rods(m, s.rods, m.dt), s.work.rod_flights += m.rod_count;
-    if (m.bead_count)
-      free_flight_beads(m, s.beads, m.dt), s.work.bead_flights += m.bead_count;
+    fly(m, s);
   }
   s.step += 1;
-  s.time = s.step * m.dt; // no accumulated round-off in the plate phase
+  s.time = double(s.step) * m.dt; // no accumulated round-off in the plate phase
   const double base_z = m.base_height(s.time), lid_z = base_z + m.gap;
   {
     StageTimer t(times_.spheres);
@@ -86,40 +132,12 @@ void Simulator::step() {
     if (refresh_neighbour_list(ws.spheres, ws.neighbours))
       ++s.work.neighbour_rebuilds;
   }
-  ContactCounts counts;
   {
     StageTimer t(times_.narrow_phase);
-    find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, ws.contacts, counts);
+    detect(m, s, ws, base_z, lid_z);
   }
-  s.work.pair_checks += counts.pair_checks;
-  s.work.full_pair_passes = ws.neighbours.full_passes;
-  s.work.plate_checks += counts.plate_checks;
-  s.work.lid_checks += counts.lid_checks;
-  s.work.boundary_checks += counts.boundary_checks;
-  if (!ws.contacts.empty()) {
-    SolveReport report;
-    {
-      StageTimer t(times_.solve);
-      report = solve_contacts(m, s, ws.contacts, m.base_velocity(s.time), ws.solver);
-    }
-    {
-      StageTimer t(times_.noise);
-      s.work.noise_draws += apply_plate_noise(m, s, ws.contacts, ws.solver.constraints, ws.noise);
-    }
-    double overlap;
-    {
-      StageTimer t(times_.projection);
-      overlap =
-          project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps, ws.projection);
-    }
-    Diagnostics& d = s.diagnostics;
-    d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
-    d.unresolved_contacts += report.unresolved;
-    d.max_solver_sweeps = std::max(d.max_solver_sweeps, report.sweeps);
-    d.contact_steps += ws.contacts.size();
-    d.energy_clamps += report.energy_clamps;
-    s.work.solver_sweeps += report.sweeps;
-  }
+  if (!ws.contacts.empty())
+    resolve(m, s, ws, base_z, lid_z, times_);
   ++s.diagnostics.steps;
 }
 
