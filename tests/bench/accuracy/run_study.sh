@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The accuracy study of docs/ACCURACY.md: runs accuracy_study for every measurement, one after
+# the other on one core, appending one JSON line per run to tests/bench/accuracy/data/SECTION.jsonl,
+# then writes the tables (tables.sh) and the figures (accuracy.gp).
+#
+#   tests/bench/accuracy/run_study.sh [BUILD_DIR] [SECTION ...]
+#
+# Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_solver tau tau_dt
+# (default: all).
+# About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
+# run took 1.5 min of CPU (3 min wall on the shared machine).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../../.." && pwd)
+build=${1:-$root/build}
+[[ $# -gt 0 ]] && shift
+# ACCURACY_STUDY: a given binary; ACCURACY_ENGINE: the commit it was built from (default HEAD)
+bin=${ACCURACY_STUDY:-$build/bin/accuracy_study}
+[[ -x $bin ]] || { echo "run_study.sh: no $bin (cmake --build $build --target accuracy_study)" >&2; exit 1; }
+sections=("$@")
+[[ ${#sections[@]} -gt 0 ]] || sections=(impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_solver tau tau_dt)
+data=$here/data
+mkdir -p "$data"
+dts=(2e-5 1e-5 5e-6 2.5e-6 1.25e-6)
+
+run() {  # run SECTION ARGS...: one measurement, appended to data/SECTION.jsonl
+  local section=$1; shift
+  echo "[$(date -u +%H:%M:%S)] $section: $* (load: $(cut -d' ' -f1-3 /proc/loadavg))" >&2
+  "$bin" "$@" | jq -c --arg load "$(cut -d' ' -f1-3 /proc/loadavg)" '. + {load: $load}' >> "$data/$section.jsonl"
+}
+
+for section in "${sections[@]}"; do
+  rm -f "$data/$section.jsonl"
+  {
+    echo "{\"uptime\": \"$(uptime)\", \"commit\": \"${ACCURACY_ENGINE:-$(git -C "$root" rev-parse --short HEAD)}\", \"binary\": \"$bin\", \"dirty_core\": $(git -C "$root" status --porcelain -- core | wc -l), \"cpu\": \"$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)\", \"date\": \"$(date -u +%FT%TZ)\"}"
+  } > "$data/$section.meta.json"
+  case $section in
+    impacts)
+      for dt in "${dts[@]}" 6.25e-7; do run impacts impacts --dt "$dt"; done ;;
+    rod)  # 16 starts, 0.2 s transient, 2 s each; one more halving as the reference
+      for dt in "${dts[@]}" 6.25e-7; do run rod rod --dt "$dt" --seeds 1:16 --seconds 2 --transient 0.2; done ;;
+    rod_mu_e)  # dependence on the rod-plate e and mu, dt = 5 us
+      for e in 0.05 0.2 0.3; do
+        run rod_mu_e rod --seeds 1:16 --seconds 2 --transient 0.2 --set materials.rod_plate.e=$e; done
+      for mu in 0.01 0.1 0.3; do
+        run rod_mu_e rod --seeds 1:16 --seconds 2 --transient 0.2 --set materials.rod_plate.mu=$mu; done ;;
+    bed)  # L = 14 beads only, kick 10 mm/s at t = 0, 0.2 s transient, 1 s measured
+      for dt in "${dts[@]}"; do run bed bed --dt "$dt" --seconds 1 --transient 0.2 --kick 10; done ;;
+    bed_seeds)  # two more independent beds (seeds 2, 3): the block error misses slow fluctuations
+      for seed in 2 3; do for dt in "${dts[@]}"; do
+        run bed_seeds bed --dt "$dt" --seconds 1 --transient 0.2 --kick 10 --set seed=$seed; done; done ;;
+    bed_threshold)  # is the step at dt = 1.25 us the restitution threshold 2 (1 + Gamma) g dt?
+      run bed_threshold bed --dt 2.5e-6 --seconds 1 --transient 0.2 --kick 10 --set solver.restitution_threshold=0.1825
+      run bed_threshold bed --dt 1.25e-6 --seconds 1 --transient 0.2 --kick 10 --set solver.restitution_threshold=0.365
+      run bed_threshold bed --dt 6.25e-7 --seconds 0.5 --transient 0.2 --kick 10 ;;
+    flock_dt)  # the flock scene at five time steps (default solver)
+      for dt in "${dts[@]}"; do run flock_dt flock --dt "$dt" --seconds 0.5 --transient 0.3; done ;;
+    flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
+      run flock_solver flock --seconds 0.3 --transient 0.3 \
+        --variant solver.max_sweeps=50 \
+        --variant solver.max_sweeps=5 --variant solver.max_sweeps=10 --variant solver.max_sweeps=20 \
+        --variant solver.max_sweeps=100 --variant solver.max_sweeps=200 \
+        --variant solver.velocity_tolerance=1e-1 --variant solver.velocity_tolerance=1e-2 \
+        --variant solver.velocity_tolerance=1e-4 --variant solver.velocity_tolerance=1e-8 \
+        --variant solver.position_sweeps=1 --variant solver.position_sweeps=5 \
+        --variant solver.position_sweeps=100 \
+        --variant solver.max_sweeps=10,solver.velocity_tolerance=1e-2,solver.position_sweeps=5 ;;
+    tau)  # heading autocorrelation, 12 starts of 40 s after 0.2 s, dt = 5 us
+      for eps in 0.015 0.03 0.05 0.1 0.2 0.4; do
+        run tau tau --eps "$eps" --seeds 1:12 --seconds 40 --transient 0.2; done ;;
+    tau_dt)  # does tau depend on dt? eps = 0.2
+      for dt in 1e-5 2.5e-6; do run tau_dt tau --dt "$dt" --eps 0.2 --seeds 1:12 --seconds 40 --transient 0.2; done ;;
+    *) echo "run_study.sh: unknown section $section" >&2; exit 2 ;;
+  esac
+done
+echo "[$(date -u +%H:%M:%S)] done; tables: $here/tables.sh, figures: gnuplot $here/accuracy.gp" >&2

@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# Tables of docs/ACCURACY.md from tests/bench/accuracy/data/*.jsonl (written by run_study.sh),
+# printed as Markdown; also writes the gnuplot inputs data/plot_*.dat for accuracy.gp.
+#   tests/bench/accuracy/tables.sh
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+d=$here/data
+# sig2: a positive number to two significant digits (1.1e-4), prepended to the filters that use it
+SIG='def sig2: if . == 0 then "0" else (log10|floor) as $e | (. / pow(10;$e) * 10 | round / 10) as $m | "\($m)e\($e)" end; '
+
+echo "### (i) Bouncing bead: impact times against the event-driven reference"
+echo
+echo "| dt (us) | impact 2, h0 = 0.2 mm (us) | impact 3, h0 = 0.2 mm (us) | median abs. error, impact 2 / 3 (us) | mean abs. error, impact 2 / 3 (us) | heights off by > 0.2 ms (of 40) | CPU s per sim. s |"
+echo "|---|---|---|---|---|---|---|"
+jq -r '"| \(.dt*1e6) | \(.["h0_0.2"].errors_s[1]*1e6*100|round/100) | \(.["h0_0.2"].errors_s[2]*1e6*100|round/100) | \(.median_abs_error_s[1]*1e6*100|round/100) / \(.median_abs_error_s[2]*1e6*100|round/100) | \(.mean_abs_error_s[1]*1e6*10|round/10) / \(.mean_abs_error_s[2]*1e6*10|round/10) | \(.["heights_off_by_over_0.2ms"]) | \(.cpu_per_sim_s*1000|round/1000) |"' "$d/impacts.jsonl"
+jq -r '"\(.dt) \(.median_abs_error_s[1]) \(.median_abs_error_s[2]) \(.mean_abs_error_s[1]) \(.mean_abs_error_s[2]) \(.cpu_per_sim_s)"' "$d/impacts.jsonl" > "$d/plot_impacts.dat"
+
+echo
+echo "### (ii) Single rod: mean speed along the axis (16 starts x 2 s after 0.2 s)"
+echo
+ref=$(jq -s 'min_by(.dt) | [.mean_speed, .speed_error] | @tsv' -r "$d/rod.jsonl")
+read -r vref eref <<< "$ref"
+echo "Reference: the smallest time step, $(jq -s -r 'min_by(.dt) | "dt = \(.dt*1e6) us: \(.mean_speed*10000|round/10000) +- \(.speed_error*10000|round/10000) mm/s"' "$d/rod.jsonl")."
+echo
+echo "| dt (us) | mean speed (mm/s) | s.e. over starts | s.d. over starts | head-first starts | v - v_ref (mm/s) | rel. error | kicks per s | CPU s per sim. s |"
+echo "|---|---|---|---|---|---|---|---|---|"
+jq -r --argjson v "$vref" --argjson e "$eref" "$SIG"'"| \(.dt*1e6) | \(.mean_speed*10000|round/10000) | \(.speed_error|sig2) | \(.speed_sd|sig2) | \(.head_first_starts)/\(.starts) | \((.mean_speed-$v)*10000|round/10000) +- \(((.speed_error*.speed_error+$e*$e)|sqrt)*10000|round/10000) | \((.mean_speed-$v)/$v*100000|round/1000) % | \([.per_seed[].kicks_per_s]|add/length|round) | \(.cpu_per_sim_s*1000|round/1000) |"' "$d/rod.jsonl"
+jq -r --argjson v "$vref" --argjson e "$eref" '"\(.dt) \(.mean_speed-$v) \((.speed_error*.speed_error+$e*$e)|sqrt) \(.cpu_per_sim_s) \(.mean_speed) \(.speed_error)"' "$d/rod.jsonl" > "$d/plot_rod.dat"
+
+if [[ -s $d/rod_mu_e.jsonl ]]; then
+  echo
+  echo "Rod-plate e and mu (dt = 5 us, 16 starts x 2 s; the default is e = 0.1, mu = 0.03):"
+  echo
+  echo "| setting | mean speed (mm/s) | s.e. | s.d. over starts | head-first starts |"
+  echo "|---|---|---|---|---|"
+  jq -r "$SIG"'"| \(.sets|join(" ")) | \(.mean_speed*1000|round/1000) | \(.speed_error|sig2) | \(.speed_sd|sig2) | \(.head_first_starts)/\(.starts) |"' "$d/rod_mu_e.jsonl"
+fi
+
+echo
+echo "### (iii) L = 14 bead bed: mean horizontal bead speed (beads only, Phi_b = 0.60)"
+echo
+# Three independent beds (seeds 1-3) per dt: bed.jsonl (seed 1) and bed_seeds.jsonl (2, 3).
+# plus the default-threshold run at 0.625 us of bed_threshold.jsonl (seed 1, 0.5 s).
+beds=$( { cat "$d/bed.jsonl" "$d/bed_seeds.jsonl"; jq -c 'select(.sets == [])' "$d/bed_threshold.jsonl"; } 2>/dev/null | jq -s -c '
+  group_by(.dt) | map({dt: .[0].dt, v: map(.mean_vxy), blk: map(.vxy_error), cpu: map(.cpu_per_sim_s),
+    wall: map(.wall_per_sim_s), contacts: (map(.contacts_per_step)|add/length),
+    overlap: (map(.max_overlap_over_diameter)|max)})
+  | map(. + {n: (.v|length), mean: (.v|add/length)})
+  | map(. + {se: (if .n > 1 then ((.v|map(. - 0)|. as $x | ($x|map(.*.)|add) - (($x|add)*($x|add)/($x|length)))/(.n-1)/.n|sqrt) else .blk[0] end),
+             cpu_mean: (.cpu|add/length), wall_mean: (.wall|add/length)})
+  | sort_by(-.dt)')
+read -r vref eref <<< "$(jq -r 'min_by(.dt) | "\(.mean) \(.se)"' <<< "$beds")"
+echo "Reference: the smallest time step, $(jq -r 'min_by(.dt) | "dt = \(.dt*1e6) us: \(.mean*1000|round/1000) +- \(.se*1000|round/1000) mm/s (\(.n) bed(s); the error is the s.e. over beds, or the block error for one bed)"' <<< "$beds")."
+echo
+echo "| dt (us) | <\|v_xy\|> per bed, seeds 1 / 2 / 3 (mm/s) | block error of one bed | mean of the beds (mm/s) | s.e. over beds | v - v_ref (mm/s) | rel. error | contacts per step | max overlap / d | CPU s per sim. s | wall s per sim. s |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+jq -r --argjson v "$vref" --argjson e "$eref" "$SIG"'.[] | "| \(.dt*1e6) | \(.v|map(.*1000|round/1000|tostring)|join(" / ")) | \(.blk|add/length*1000|round/1000) | \(.mean*1000|round/1000) | \(.se*1000|round/1000) | \((.mean-$v)*1000|round/1000) +- \(((.se*.se+$e*$e)|sqrt)*1000|round/1000) | \((.mean-$v)/$v*10000|round/100) % | \(.contacts*10|round/10) | \(.overlap|sig2) | \(.cpu_mean*10|round/10) | \(.wall_mean*10|round/10) |"' <<< "$beds"
+jq -r --argjson v "$vref" --argjson e "$eref" '.[] | "\(.dt) \(.mean-$v) \((.se*.se+$e*$e)|sqrt) \(.cpu_mean) \(.mean) \(.se)"' <<< "$beds" > "$d/plot_bed.dat"
+if [[ -s $d/bed_threshold.jsonl ]]; then
+  echo
+  echo "Restitution threshold swapped between dt = 2.5 and 1.25 us, and one bed at 0.625 us (seed 1):"
+  echo
+  echo "| dt (us) | solver.restitution_threshold (mm/s) | <\|v_xy\|> (mm/s) | block error | seconds measured |"
+  echo "|---|---|---|---|---|"
+  jq -r '"| \(.dt*1e6) | \(if (.sets|length) > 0 then .sets[0]|split("=")[1] else "default (\(2*7.4407*9810*.dt*1000|round/1000))" end) | \(.mean_vxy*1000|round/1000) | \(.vxy_error*1000|round/1000) | \(.seconds) |"' "$d/bed_threshold.jsonl"
+fi
+
+if [[ -s $d/flock_dt.jsonl ]]; then
+  echo
+  echo "### (iv) Flock scene (L = 14, Phi_r = 0.11, Phi_b = 0.60) against dt, default solver"
+  echo
+  echo "| dt (us) | bead <\|v_xy\|> (mm/s) | rod <\|v_xy\|> (mm/s) | rod speed along axis (mm/s) | unresolved per step | energy clamps per step | max overlap / d | mean sweeps per step | CPU s per sim. s |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  jq -r "$SIG"'"| \(.dt*1e6) | \(.bead_vxy*1000|round/1000) +- \(.bead_vxy_error*1000|round/1000) | \(.rod_vxy*1000|round/1000) +- \(.rod_vxy_error*1000|round/1000) | \(.rod_along*1000|round/1000) +- \(.rod_along_error*1000|round/1000) | \(.unresolved_per_step|sig2) | \(.energy_clamps_per_step) | \(.max_overlap_over_diameter|sig2) | \(.mean_sweeps_per_step*100|round/100) | \(.cpu_per_sim_s*100|round/100) |"' "$d/flock_dt.jsonl"
+  jq -r '"\(.dt) \(.rod_along) \(.rod_along_error) \(.bead_vxy) \(.bead_vxy_error) \(.cpu_per_sim_s)"' "$d/flock_dt.jsonl" > "$d/plot_flock_dt.dat"
+fi
+
+if [[ -s $d/flock_solver.jsonl ]]; then
+  echo
+  echo "### Solver knobs on the flock scene (dt = 5 us, common start after 0.3 s, 0.3 s each)"
+  echo
+  echo "| max_sweeps | velocity_tolerance (mm/s) | position_sweeps | bead <\|v_xy\|> (mm/s) | rod speed along axis (mm/s) | unresolved per step | max overlap / d | mean sweeps per step | solve / projection share of the step | CPU s per sim. s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  jq -r "$SIG"'"| \(.max_sweeps) | \(.velocity_tolerance) | \(.position_sweeps) | \(.bead_vxy*1000|round/1000) +- \(.bead_vxy_error*1000|round/1000) | \(.rod_along*100|round/100) +- \(.rod_along_error*100|round/100) | \(.unresolved_per_step|sig2) | \(.max_overlap_over_diameter|sig2) | \(.mean_sweeps_per_step*100|round/100) | \(if .stage_fractions then "\(.stage_fractions.solve*100|round) % / \(.stage_fractions.projection*100|round) %" else "-" end) | \(.cpu_per_sim_s*10|round/10) |"' "$d/flock_solver.jsonl"
+  jq -r '"\(.max_sweeps) \(.velocity_tolerance) \(.position_sweeps) \(.bead_vxy) \(.bead_vxy_error) \(.unresolved_per_step) \(.max_overlap_over_diameter) \(.cpu_per_sim_s) \(.rod_along) \(.rod_along_error) \(.mean_sweeps_per_step) \(.stage_fractions.solve // "NaN") \(.stage_fractions.projection // "NaN")"' "$d/flock_solver.jsonl" > "$d/plot_solver.dat"
+fi
+
+if [[ -s $d/tau.jsonl ]]; then
+  echo
+  echo "### Single rod: heading autocorrelation time against eps (dt = 5 us)"
+  echo
+  echo "| eps (1/mm) | starts x s | tau from C(t) (s) | tau = 1/D from <dtheta^2> (s) | fit window (s) | C at window end | mean speed (mm/s) | starts with mean speed > 0 | kicks per s | CPU s per sim. s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  for f in tau tau_dt; do
+    [[ -s $d/$f.jsonl ]] || continue
+    jq -r '"| \(.eps)\(if .dt != 5e-6 then " (dt \(.dt*1e6) us)" else "" end) | \(.starts) x \(.seconds) | \(.tau|tostring|.[0:6]) +- \(.tau_error|tostring|.[0:5]) | \(.tau_msd|tostring|.[0:6]) +- \(.tau_msd_error|tostring|.[0:5]) | \(.fit_window*100|round/100) | \(.C_at_window_end*1000|round/1000) | \(.mean_speed*100|round/100) +- \(.speed_error*100|round/100) | \([.per_seed[]|select(.speed>0)]|length)/\(.starts) | \(.kicks_per_s|round) | \(.cpu_per_sim_s*1000|round/1000) |"' "$d/$f.jsonl"
+  done
+  jq -r '"\(.eps) \(.tau) \(.tau_error) \(.tau_msd) \(.tau_msd_error)"' "$d/tau.jsonl" > "$d/plot_tau.dat"
+  : > "$d/plot_tau_curves.dat"
+  jq -r '"# eps \(.eps) tau \(.tau)\n" + ([.curve[]|"\(.[0]) \(.[1])"]|join("\n")) + "\n\n"' "$d/tau.jsonl" >> "$d/plot_tau_curves.dat"
+  # Weighted least squares of ln tau = a + b ln eps (sigma = error / tau), chi^2-scaled error.
+  echo
+  jq -s -r '
+    [.[] | {x: (.eps|log), y: (.tau|log), w: (1 / ((.tau_error/.tau) * (.tau_error/.tau)))}] as $p
+    | ($p|map(.w)|add) as $sw | ($p|map(.w*.x)|add) as $sx | ($p|map(.w*.y)|add) as $sy
+    | ($p|map(.w*.x*.x)|add) as $sxx | ($p|map(.w*.x*.y)|add) as $sxy
+    | ($sw*$sxx - $sx*$sx) as $det | (($sw*$sxy - $sx*$sy)/$det) as $b | (($sy - $b*$sx)/$sw) as $a
+    | ($p|map(.w*(.y-$a-$b*.x)*(.y-$a-$b*.x))|add) as $chi2
+    | (($sw/$det) * ([1, $chi2/(($p|length)-2)]|max) | sqrt) as $sb
+    | "Fit of tau from C(t): tau = \($a|exp|tostring|.[0:6]) s x (eps / (1/mm))^b with b = \($b*1000|round/1000) +- \($sb*1000|round/1000) (chi^2 = \($chi2*100|round/100) for \($p|length) points; error scaled by sqrt(chi^2/dof) when > 1)."
+  ' "$d/tau.jsonl" | tee "$d/plot_tau_fit.txt"
+fi
