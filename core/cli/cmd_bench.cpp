@@ -1,8 +1,10 @@
 // rodbead bench: fixed reference scenes, a fixed number of steps, one JSON line each with
 // sphere-steps per second per core and wall seconds per simulated second (docs/BENCHMARKS.md).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -24,7 +26,8 @@ use the process's CPU time; wall_s_per_sim_s is also given):
   flock_L14       the paper's homogeneous flock state at L = 14 (Phi_r = 0.11, Phi_b = 0.60)
   beads_only_L14  beads only at Phi_b = 0.60, L = 14
   flock_L28       as flock_L14 at L = 28
-Each scene is stepped --warmup steps (default 20000 = 0.1 s, to leave the initial lattice), then timed for
+Beads get a 10 mm/s horizontal kick in a random direction (else the lattice start never
+collides); each scene is stepped --warmup steps (default 20000 = 0.1 s), then timed for
 --steps steps (default 20000). --set overrides a scene key for every scene (e.g. time.dt=1e-5).
 )";
 
@@ -47,6 +50,18 @@ std::vector<BenchScene> reference_scenes() {
   };
 }
 
+// Beads start at rest on a lattice wider than their diameter and, vibrated, would only bounce
+// vertically without ever touching: every bead gets a 10 mm/s horizontal kick in a random
+// direction (fixed seed), so that the bench times a bed that collides, as in a real run.
+void stir_beads(State& s) {
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> angle(0, 2 * 3.141592653589793);
+  for (Vec3& v : s.beads.velocity) {
+    const double a = angle(rng);
+    v = Vec3(10 * std::cos(a), 10 * std::sin(a), 0);
+  }
+}
+
 nlohmann::json stage_fractions(const StageTimes& t) {
   const double total = t.total();
   return {{"free_flight", t.free_flight / total},
@@ -63,6 +78,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
   nlohmann::json scene = bench.scene;
   apply_overrides(scene, overrides);
   Simulator sim(build_model(scene, std::string("bench scene ") + bench.name));
+  stir_beads(sim.state());
   for (long i = 0; i < warmup; ++i)
     sim.step();
   const WorkCounters before = sim.state().work;
