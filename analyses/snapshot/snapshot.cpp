@@ -236,7 +236,8 @@ void make_movie(const reader::Trajectory& t, const reader::CommandLine& cl, int 
   const std::string temp = out_path + ".tmp-" + std::to_string(getpid()) + ".mp4";
   const std::string command = "ffmpeg -loglevel error -y -framerate " + std::to_string(fps) +
                               " -i " + quoted((dir / "frame_%06d.png").string()) +
-                              " -pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 " + quoted(temp);
+                              " -pix_fmt yuv420p -vf " + quoted("pad=ceil(iw/2)*2:ceil(ih/2)*2") +
+                              " " + quoted(temp);
   const int status = std::system(command.c_str());
   std::filesystem::remove_all(dir);
   if (status != 0) {

@@ -123,3 +123,31 @@ TEST(Snapshot, CommandWritesAPngAndRefusesAMovieWithoutFfmpeg) {
   for (const auto& f : {traj, png})
     std::filesystem::remove(f);
 }
+
+TEST(Snapshot, MovieFromFramesWhenFfmpegIsThere) {
+  // ffmpeg is optional (not among the packages `make test` installs): skip without it.
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no ffmpeg";
+  synthetic::SyntheticHeader header;
+  header.box_length = kL;
+  header.rods = 3;
+  header.beads = 10;
+  const std::string traj = synthetic::temp_path("movie_src.h5");
+  const std::string movie = synthetic::temp_path("movie_out.mp4");
+  {
+    synthetic::SyntheticWriter writer(traj, header);
+    for (int f = 0; f < 4; ++f)
+      writer.add_frame(f, f, {}, {});
+  }
+  synthetic::call_command(
+      sn::run_command, {"--in", traj, "--out", movie, "--movie", "--pixels", "65", "--fps", "5"});
+  // An MP4 file starts with a box whose type is "ftyp"; no frame directory is left behind.
+  const std::string bytes = slurp(movie);
+  ASSERT_GT(bytes.size(), 12u);
+  EXPECT_EQ(bytes.substr(4, 4), "ftyp");
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(movie).parent_path()))
+    EXPECT_EQ(entry.path().string().find(movie + ".frames-"), std::string::npos);
+  for (const auto& f : {traj, movie})
+    std::filesystem::remove(f);
+}
