@@ -1155,7 +1155,7 @@ Figure order_time(const Options& o, const Inputs& in) {
   plot += z.clause;
   std::string body = data + title_line(o) +
                      "set title 'P(t) from all rods aligned along +x, everything at rest'\n"
-                     "set xlabel 't (s)'\nset ylabel 'P(t)'\nset yrange [0:1.05]\n"
+                     "set xlabel 't (s)'\nset ylabel 'P(t)'\nset yrange [*:1.01]\n"
                      "set key bottom right\nset grid\n" +
                      plot + "\n";
   fig.caption = "Fig. 12: polar order P(t) from the aligned start at rest";
