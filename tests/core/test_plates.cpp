@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bouncing_bead.hpp"
 #include "rodbead/simulator.hpp"
 #include "scene_builders.hpp"
 
@@ -32,36 +33,6 @@ TEST(Plates, BeadAtRestOnStillPlateStaysAtRest) {
 
 namespace {
 
-// Exact event-driven reference: ballistic flight between impacts on the plate
-// z_p(t) = a0 cos(w t) + a0, impact law v+ - V = -e (v- - V). Returns the first `count` impact
-// times for a bead released at rest with its bottom at height h0 at t = 0.
-std::vector<double> reference_impacts(const Model& m, double h0, int count) {
-  const double g = m.gravity, r = m.bead_radius, e = m.bead_wall.e;
-  double t0 = 0, z0 = m.base_height(0) + h0 + r, v0 = 0;
-  std::vector<double> impacts;
-  auto gap = [&](double t) {
-    const double dt = t - t0;
-    return z0 + v0 * dt - 0.5 * g * dt * dt - r - m.base_height(t);
-  };
-  while (int(impacts.size()) < count) {
-    double a = t0 + 1e-9, step = 1e-6;
-    while (gap(a + step) > 0)
-      a += step; // bracket the first crossing
-    double b = a + step;
-    for (int i = 0; i < 200; ++i) { // bisection to round-off
-      const double mid = 0.5 * (a + b);
-      (gap(mid) > 0 ? a : b) = mid;
-    }
-    const double t = 0.5 * (a + b);
-    const double v = v0 - g * (t - t0), plate_v = m.base_velocity(t);
-    impacts.push_back(t);
-    z0 = r + m.base_height(t);
-    v0 = plate_v - e * (v - plate_v);
-    t0 = t;
-  }
-  return impacts;
-}
-
 // Impact times of the engine's trajectory: in each step where the bead's vertical velocity jumps
 // up, the time within the step at which its ballistic flight from the step's start meets the
 // plate (so that the comparison measures the dynamics, not the time grid).
@@ -79,15 +50,7 @@ std::vector<double> engine_impacts(double dt, double h0, int count) {
     sim.step();
     if (sim.state().beads.velocity[0].z() <= vz)
       continue;
-    auto gap = [&](double tau) {
-      return z + vz * tau - 0.5 * m.gravity * tau * tau - m.bead_radius - m.base_height(t + tau);
-    };
-    double a = 0, b = dt;
-    if (gap(a) <= 0)
-      b = 0;
-    for (int i = 0; i < 100 && b > 0; ++i)
-      (gap(0.5 * (a + b)) > 0 ? a : b) = 0.5 * (a + b);
-    impacts.push_back(t + b);
+    impacts.push_back(rodbead::testing::impact_time_in_step(m, t, z, vz));
   }
   return impacts;
 }
@@ -105,7 +68,7 @@ TEST(Plates, BouncingBeadMatchesEventDrivenReference) {
   const Model m = model_with({{"beads", {{"count", 1}}}, {"plates", {{"lid", false}}}});
   const double h0 = 0.2;
   const int impacts = 3; // later impacts chatter: intervals shrink and errors are amplified
-  const auto reference = reference_impacts(m, h0, impacts);
+  const auto reference = rodbead::testing::reference_impacts(m, h0, impacts);
   std::vector<double> errors;
   for (double dt : {8e-6, 4e-6, 2e-6, 1e-6}) {
     const auto engine = engine_impacts(dt, h0, impacts);

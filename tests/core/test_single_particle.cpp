@@ -42,6 +42,23 @@ RodRun run_rod(const nlohmann::json& patch, double seconds, std::uint64_t seed) 
 
 } // namespace
 
+namespace {
+
+struct MeanError {
+  double mean, error; // error: standard error of the mean
+};
+
+MeanError mean_and_error(const std::vector<double>& values) {
+  double mean = 0, var = 0;
+  for (double v : values)
+    mean += v / double(values.size());
+  for (double v : values)
+    var += (v - mean) * (v - mean) / double(values.size() - 1);
+  return {mean, std::sqrt(var / double(values.size()))};
+}
+
+} // namespace
+
 TEST(SingleParticle, RodMovesTowardsItsHead) {
   // Eight independent rods (seeds 1-8: random headings), 2 s each. A minority of starts can fall
   // into a tail-first rocking state at e = 0.1, so the test asks for the mean over starts, not
@@ -52,12 +69,7 @@ TEST(SingleParticle, RodMovesTowardsItsHead) {
     std::printf("seed %llu: mean speed along the axis %.3f mm/s\n", (unsigned long long)seed,
                 speeds.back());
   }
-  double mean = 0, var = 0;
-  for (double v : speeds)
-    mean += v / speeds.size();
-  for (double v : speeds)
-    var += (v - mean) * (v - mean) / (speeds.size() - 1);
-  const double error = std::sqrt(var / speeds.size());
+  const auto [mean, error] = mean_and_error(speeds);
   std::printf("mean %.3f +- %.3f mm/s\n", mean, error);
   EXPECT_GT(mean, 3 * error); // head first, at three standard errors
   EXPECT_GT(mean, 0.5);       // and a real speed, not a creep (mm/s)
@@ -73,12 +85,7 @@ TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
     speeds.push_back(
         run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}}}, 1.0, seed)
             .speed_along_axis);
-  double mean = 0, var = 0;
-  for (double v : speeds)
-    mean += v / speeds.size();
-  for (double v : speeds)
-    var += (v - mean) * (v - mean) / (speeds.size() - 1);
-  const double error = std::sqrt(var / speeds.size());
+  const auto [mean, error] = mean_and_error(speeds);
   std::printf("symmetric rod: mean along-axis speed %.3f +- %.3f mm/s\n", mean, error);
   EXPECT_LT(std::abs(mean), 3 * error + 0.02);
   for (double v : speeds)

@@ -24,6 +24,8 @@
 // (robust to the load of a shared machine), `wall_per_sim_s` its wall time.
 #include <time.h>
 
+#include "bouncing_bead.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -48,34 +50,46 @@ namespace {
 struct Args {
   std::string command;
   double dt = 5e-6, seconds = 1, transient = 0, kick = 10, sample = 1e-3, eps = 0.015;
-  double max_lag = 0;  // tau: cap on the fitted lags (s); 0 = a quarter of the run
+  double max_lag = 0; // tau: cap on the fitted lags (s); 0 = a quarter of the run
   std::uint64_t seed_first = 1, seed_last = 8;
   std::vector<std::string> sets;
-  std::vector<std::string> variants;  // flock: comma-separated key=value lists, one run each
+  std::vector<std::string> variants; // flock: comma-separated key=value lists, one run each
 };
 
 Args parse(int argc, char** argv) {
-  if (argc < 2) throw std::runtime_error("usage: accuracy_study impacts|rod|bed|flock|tau [options]");
+  if (argc < 2)
+    throw std::runtime_error("usage: accuracy_study impacts|rod|bed|flock|tau [options]");
   Args a;
   a.command = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
-    if (i + 1 >= argc) throw std::runtime_error("missing value after " + k);
+    if (i + 1 >= argc)
+      throw std::runtime_error("missing value after " + k);
     const std::string v = argv[++i];
-    if (k == "--dt") a.dt = std::stod(v);
-    else if (k == "--seconds") a.seconds = std::stod(v);
-    else if (k == "--transient") a.transient = std::stod(v);
-    else if (k == "--kick") a.kick = std::stod(v);
-    else if (k == "--sample") a.sample = std::stod(v);
-    else if (k == "--eps") a.eps = std::stod(v);
-    else if (k == "--max-lag") a.max_lag = std::stod(v);
-    else if (k == "--set") a.sets.push_back(v);
-    else if (k == "--variant") a.variants.push_back(v);
+    if (k == "--dt")
+      a.dt = std::stod(v);
+    else if (k == "--seconds")
+      a.seconds = std::stod(v);
+    else if (k == "--transient")
+      a.transient = std::stod(v);
+    else if (k == "--kick")
+      a.kick = std::stod(v);
+    else if (k == "--sample")
+      a.sample = std::stod(v);
+    else if (k == "--eps")
+      a.eps = std::stod(v);
+    else if (k == "--max-lag")
+      a.max_lag = std::stod(v);
+    else if (k == "--set")
+      a.sets.push_back(v);
+    else if (k == "--variant")
+      a.variants.push_back(v);
     else if (k == "--seeds") {
       const auto colon = v.find(':');
       a.seed_first = std::stoull(v.substr(0, colon));
       a.seed_last = colon == std::string::npos ? a.seed_first : std::stoull(v.substr(colon + 1));
-    } else throw std::runtime_error("unknown option " + k);
+    } else
+      throw std::runtime_error("unknown option " + k);
   }
   return a;
 }
@@ -109,23 +123,30 @@ Model make_model(json scene, const std::vector<std::string>& sets, const std::st
   return build_model(scene, what);
 }
 
-std::int64_t steps_for(double seconds, double dt) { return std::llround(seconds / dt); }
+std::int64_t steps_for(double seconds, double dt) {
+  return std::llround(seconds / dt);
+}
 
 double mean(const std::vector<double>& v) {
   double s = 0;
-  for (double x : v) s += x;
+  for (double x : v)
+    s += x;
   return v.empty() ? NAN : s / double(v.size());
 }
 
 double standard_error(const std::vector<double>& v) {
-  if (v.size() < 2) return NAN;
+  if (v.size() < 2)
+    return NAN;
   const double m = mean(v);
   double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
+  for (double x : v)
+    s += (x - m) * (x - m);
   return std::sqrt(s / double(v.size() - 1) / double(v.size()));
 }
 
-double sd(const std::vector<double>& v) { return standard_error(v) * std::sqrt(double(v.size())); }
+double sd(const std::vector<double>& v) {
+  return standard_error(v) * std::sqrt(double(v.size()));
+}
 
 // Error of the mean of a correlated series: blocks of doubling length until the estimate stops
 // growing (Flyvbjerg and Petersen 1989); returns the largest estimate with at least 8 blocks.
@@ -133,40 +154,16 @@ double block_error(std::vector<double> x) {
   double best = standard_error(x);
   while (x.size() >= 16) {
     std::vector<double> y(x.size() / 2);
-    for (std::size_t i = 0; i < y.size(); ++i) y[i] = 0.5 * (x[2 * i] + x[2 * i + 1]);
+    for (std::size_t i = 0; i < y.size(); ++i)
+      y[i] = 0.5 * (x[2 * i] + x[2 * i + 1]);
     x.swap(y);
-    if (x.size() >= 8) best = std::max(best, standard_error(x));
+    if (x.size() >= 8)
+      best = std::max(best, standard_error(x));
   }
   return best;
 }
 
 // ---------------------------------------------------------------------------------- impacts
-
-std::vector<double> reference_impacts(const Model& m, double h0, int count) {
-  const double g = m.gravity, r = m.bead_radius, e = m.bead_wall.e;
-  double t0 = 0, z0 = m.base_height(0) + h0 + r, v0 = 0;
-  std::vector<double> impacts;
-  auto gap = [&](double t) {
-    const double dt = t - t0;
-    return z0 + v0 * dt - 0.5 * g * dt * dt - r - m.base_height(t);
-  };
-  while (int(impacts.size()) < count) {
-    double a = t0 + 1e-9, step = 1e-6;
-    while (gap(a + step) > 0) a += step;
-    double b = a + step;
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (a + b);
-      (gap(mid) > 0 ? a : b) = mid;
-    }
-    const double t = 0.5 * (a + b);
-    const double v = v0 - g * (t - t0), plate_v = m.base_velocity(t);
-    impacts.push_back(t);
-    z0 = r + m.base_height(t);
-    v0 = plate_v - e * (v - plate_v);
-    t0 = t;
-  }
-  return impacts;
-}
 
 // The engine's first `count` impact times for a release height h0: in each step where the bead's
 // vertical velocity jumps up, the time within the step at which its ballistic flight from the
@@ -181,18 +178,14 @@ std::vector<double> engine_impacts(const Model& m, double h0, int count, Clock* 
     const double t = sim.state().time, z = sim.state().beads.position[0].z();
     const double vz = sim.state().beads.velocity[0].z();
     sim.step();
-    if (sim.state().beads.velocity[0].z() <= vz) continue;
-    auto gap = [&](double tau) {
-      return z + vz * tau - 0.5 * m.gravity * tau * tau - m.bead_radius - m.base_height(t + tau);
-    };
-    double lo = 0, hi = m.dt;
-    if (gap(lo) <= 0) hi = 0;
-    for (int i = 0; i < 100 && hi > 0; ++i) (gap(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
-    impacts.push_back(t + hi);
+    if (sim.state().beads.velocity[0].z() <= vz)
+      continue;
+    impacts.push_back(rodbead::testing::impact_time_in_step(m, t, z, vz));
   }
-  if (clock) {  // cost: the same bead, stepped on for 0.2 s of bouncing
+  if (clock) { // cost: the same bead, stepped on for 0.2 s of bouncing
     clock->start();
-    for (std::int64_t i = 0, n = steps_for(0.2, m.dt); i < n; ++i) sim.step();
+    for (std::int64_t i = 0, n = steps_for(0.2, m.dt); i < n; ++i)
+      sim.step();
     clock->stop();
   }
   return impacts;
@@ -208,17 +201,20 @@ json run_impacts(const Args& a) {
   const Model m = make_model(scene, a.sets, "impacts");
   const int count = 3, heights = 40;
   Clock clock;
-  const auto reference = reference_impacts(m, 0.2, count);
+  const auto reference = rodbead::testing::reference_impacts(m, 0.2, count);
   const auto engine = engine_impacts(m, 0.2, count, &clock);
   json errors = json::array();
-  for (std::size_t i = 0; i < engine.size(); ++i) errors.push_back(engine[i] - reference[i]);
+  for (std::size_t i = 0; i < engine.size(); ++i)
+    errors.push_back(engine[i] - reference[i]);
   std::vector<double> mean_abs(count, 0);
   double worst = 0;
-  int found = 0, outliers = 0;  // outliers: a height with an impact off by more than 0.2 ms
+  int found = 0, outliers = 0; // outliers: a height with an impact off by more than 0.2 ms
   for (int k = 0; k < heights; ++k) {
     const double h0 = 0.05 + 0.3 * k / (heights - 1);
-    const auto ref = reference_impacts(m, h0, count), eng = engine_impacts(m, h0, count, nullptr);
-    if (int(eng.size()) != count) continue;
+    const auto ref = rodbead::testing::reference_impacts(m, h0, count),
+               eng = engine_impacts(m, h0, count, nullptr);
+    if (int(eng.size()) != count)
+      continue;
     ++found;
     double height_worst = 0;
     for (int i = 0; i < count; ++i) {
@@ -229,14 +225,17 @@ json run_impacts(const Args& a) {
     worst = std::max(worst, height_worst);
     outliers += height_worst > 2e-4;
   }
-  for (double& e : mean_abs) e /= found;
+  for (double& e : mean_abs)
+    e /= found;
   std::vector<double> median(count);
   for (int i = 0; i < count; ++i) {
     std::vector<double> v;
     for (int k = 0; k < heights; ++k) {
       const double h0 = 0.05 + 0.3 * k / (heights - 1);
-      const auto ref = reference_impacts(m, h0, count), eng = engine_impacts(m, h0, count, nullptr);
-      if (int(eng.size()) == count) v.push_back(std::abs(eng[i] - ref[i]));
+      const auto ref = rodbead::testing::reference_impacts(m, h0, count),
+                 eng = engine_impacts(m, h0, count, nullptr);
+      if (int(eng.size()) == count)
+        v.push_back(std::abs(eng[i] - ref[i]));
     }
     std::sort(v.begin(), v.end());
     median[i] = v.empty() ? NAN : 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]);
@@ -254,7 +253,9 @@ json run_impacts(const Args& a) {
 
 // -------------------------------------------------------------------------------------- rod
 
-double heading(const Vec3& axis) { return std::atan2(axis.y(), axis.x()); }
+double heading(const Vec3& axis) {
+  return std::atan2(axis.y(), axis.x());
+}
 
 double along_axis_speed(const State& s, std::size_t r) {
   const Vec3& v = s.rods.velocity[r];
@@ -266,8 +267,8 @@ double along_axis_speed(const State& s, std::size_t r) {
 // (when `theta` is given) the unwrapped heading every `sample` s after the transient.
 struct RodResult {
   double speed = 0, net_speed = 0, cpu = 0, wall = 0, simulated = 0;
-  double kicks_per_s = 0;  // noise draws (rod-plate impacts above the threshold) per second
-  std::vector<double> block_speeds;  // 0.5 s block means
+  double kicks_per_s = 0; // noise draws (rod-plate impacts above the threshold) per second
+  std::vector<double> block_speeds; // 0.5 s block means
 };
 
 RodResult run_one_rod(const Args& a, std::uint64_t seed, std::vector<double>* theta) {
@@ -276,11 +277,13 @@ RodResult run_one_rod(const Args& a, std::uint64_t seed, std::vector<double>* th
   scene["beads"] = {{"count", 0}};
   scene["box"] = {{"L", 4}};
   scene["seed"] = seed;
-  if (a.command == "tau") scene["noise"] = {{"eps", a.eps}};
+  if (a.command == "tau")
+    scene["noise"] = {{"eps", a.eps}};
   const Model m = make_model(scene, a.sets, "single rod");
   Simulator sim(m);
   Clock clock;
-  const std::int64_t transient = steps_for(a.transient, a.dt), total = transient + steps_for(a.seconds, a.dt);
+  const std::int64_t transient = steps_for(a.transient, a.dt),
+                     total = transient + steps_for(a.seconds, a.dt);
   const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
   const std::int64_t block = steps_for(0.5, a.dt);
   double along = 0, block_sum = 0, last = 0, unwrapped = 0;
@@ -301,7 +304,8 @@ RodResult run_one_rod(const Args& a, std::uint64_t seed, std::vector<double>* th
     const double u = along_axis_speed(sim.state(), 0);
     along += u;
     block_sum += u;
-    if (++block_n == block) out.block_speeds.push_back(block_sum / double(block)), block_sum = 0, block_n = 0;
+    if (++block_n == block)
+      out.block_speeds.push_back(block_sum / double(block)), block_sum = 0, block_n = 0;
     if (theta && (i + 1 - transient) % every == 0) {
       const double h = heading(sim.state().rods.axis[0]);
       unwrapped += std::remainder(h - last, 2 * std::numbers::pi);
@@ -330,12 +334,16 @@ json run_rods(const Args& a) {
     speeds.push_back(r.speed);
     net.push_back(r.net_speed);
     cpu += r.cpu, wall += r.wall, simulated += r.simulated;
-    per_seed.push_back({{"seed", seed}, {"speed", r.speed}, {"net_speed", r.net_speed},
-                        {"block_sd", sd(r.block_speeds)}, {"kicks_per_s", r.kicks_per_s}});
+    per_seed.push_back({{"seed", seed},
+                        {"speed", r.speed},
+                        {"net_speed", r.net_speed},
+                        {"block_sd", sd(r.block_speeds)},
+                        {"kicks_per_s", r.kicks_per_s}});
   }
   std::vector<double> head_first;
   for (double v : speeds)
-    if (v > 0) head_first.push_back(v);
+    if (v > 0)
+      head_first.push_back(v);
   return {{"dt", a.dt},
           {"sets", a.sets},
           {"seconds", a.seconds},
@@ -358,7 +366,8 @@ json run_rods(const Args& a) {
 
 double mean_horizontal_speed(const std::vector<Vec3>& v) {
   double s = 0;
-  for (const Vec3& x : v) s += std::hypot(x.x(), x.y());
+  for (const Vec3& x : v)
+    s += std::hypot(x.x(), x.y());
   return v.empty() ? 0 : s / double(v.size());
 }
 
@@ -376,7 +385,8 @@ json run_bed(const Args& a) {
     v.x() = a.kick * std::cos(phi), v.y() = a.kick * std::sin(phi);
   }
   Simulator sim(m, s);
-  const std::int64_t transient = steps_for(a.transient, a.dt), total = transient + steps_for(a.seconds, a.dt);
+  const std::int64_t transient = steps_for(a.transient, a.dt),
+                     total = transient + steps_for(a.seconds, a.dt);
   const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
   std::vector<double> series, transient_series;
   std::uint64_t unresolved = 0, steps = 0, contacts = 0;
@@ -386,7 +396,8 @@ json run_bed(const Args& a) {
     clock.start();
     sim.step();
     clock.stop();
-    if ((i + 1) % every) continue;
+    if ((i + 1) % every)
+      continue;
     const double v = mean_horizontal_speed(sim.state().beads.velocity);
     (i + 1 <= transient ? transient_series : series).push_back(v);
     Diagnostics& d = sim.state().diagnostics;
@@ -402,26 +413,28 @@ json run_bed(const Args& a) {
   const std::size_t tenth = std::max<std::size_t>(1, transient_series.size() / 10);
   for (std::size_t i = 0; i + tenth <= transient_series.size(); i += tenth) {
     double sum = 0;
-    for (std::size_t j = i; j < i + tenth; ++j) sum += transient_series[j];
+    for (std::size_t j = i; j < i + tenth; ++j)
+      sum += transient_series[j];
     profile.push_back(sum / double(tenth));
   }
   const double simulated = double(total) * a.dt;
-  return {{"dt", a.dt},
-          {"sets", a.sets},
-          {"beads", m.bead_count},
-          {"kick", a.kick},
-          {"transient", a.transient},
-          {"seconds", a.seconds},
-          {"mean_vxy", mean(series)},
-          {"vxy_error", block_error(series)},
-          {"first_half", mean(std::vector<double>(series.begin(), series.begin() + series.size() / 2))},
-          {"second_half", mean(std::vector<double>(series.begin() + series.size() / 2, series.end()))},
-          {"transient_profile", profile},
-          {"unresolved_per_step", double(unresolved) / double(steps)},
-          {"contacts_per_step", double(contacts) / double(steps)},
-          {"max_overlap_over_diameter", overlap},
-          {"cpu_per_sim_s", clock.cpu / simulated},
-          {"wall_per_sim_s", clock.wall / simulated}};
+  return {
+      {"dt", a.dt},
+      {"sets", a.sets},
+      {"beads", m.bead_count},
+      {"kick", a.kick},
+      {"transient", a.transient},
+      {"seconds", a.seconds},
+      {"mean_vxy", mean(series)},
+      {"vxy_error", block_error(series)},
+      {"first_half", mean(std::vector<double>(series.begin(), series.begin() + series.size() / 2))},
+      {"second_half", mean(std::vector<double>(series.begin() + series.size() / 2, series.end()))},
+      {"transient_profile", profile},
+      {"unresolved_per_step", double(unresolved) / double(steps)},
+      {"contacts_per_step", double(contacts) / double(steps)},
+      {"max_overlap_over_diameter", overlap},
+      {"cpu_per_sim_s", clock.cpu / simulated},
+      {"wall_per_sim_s", clock.wall / simulated}};
 }
 
 // ----------------------------------------------------------------------------------- flock
@@ -431,7 +444,8 @@ std::vector<json> run_flock(const Args& a) {
   const json scene = base_scene(a.dt);
   Model warm_model = make_model(scene, {}, "flock");
   Simulator warm(warm_model);
-  for (std::int64_t i = 0, n = steps_for(a.transient, a.dt); i < n; ++i) warm.step();
+  for (std::int64_t i = 0, n = steps_for(a.transient, a.dt); i < n; ++i)
+    warm.step();
   State start = warm.state();
   start.diagnostics.reset();
   std::vector<json> out;
@@ -441,78 +455,83 @@ std::vector<json> run_flock(const Args& a) {
     std::size_t from = 0;
     while (from <= v.size()) {
       const std::size_t comma = std::min(v.find(',', from), v.size());
-      if (comma > from) variants.back().push_back(v.substr(from, comma - from));
+      if (comma > from)
+        variants.back().push_back(v.substr(from, comma - from));
       from = comma + 1;
     }
   }
-  if (variants.empty()) variants.push_back(a.sets);
+  if (variants.empty())
+    variants.push_back(a.sets);
   for (const auto& sets : variants) {
-  const Model m = make_model(scene, sets, "flock");
-  Simulator sim(m, start);
-  const std::int64_t total = steps_for(a.seconds, a.dt);
-  const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
-  std::vector<double> beads, rods, along;
-  std::uint64_t unresolved = 0, steps = 0, clamps = 0, contacts = 0;
-  double overlap = 0;
-  const std::uint64_t sweeps0 = sim.state().work.solver_sweeps;
-  const StageTimes times0 = sim.times();
-  int max_sweeps = 0;
-  Clock clock;
-  for (std::int64_t i = 0; i < total; ++i) {
-    clock.start();
-    sim.step();
-    clock.stop();
-    if ((i + 1) % every) continue;
-    const State& s = sim.state();
-    beads.push_back(mean_horizontal_speed(s.beads.velocity));
-    rods.push_back(mean_horizontal_speed(s.rods.velocity));
-    double u = 0;
-    for (std::size_t r = 0; r < s.rods.size(); ++r) u += along_axis_speed(s, r) / double(s.rods.size());
-    along.push_back(u);
-    Diagnostics& d = sim.state().diagnostics;
-    unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
-    contacts += d.contact_steps;
-    overlap = std::max(overlap, d.max_overlap_over_diameter);
-    max_sweeps = std::max(max_sweeps, d.max_solver_sweeps);
-    d.reset();
-  }
-  sim.check_health();
-  const double simulated = double(total) * a.dt;
-  const StageTimes& t1 = sim.times();
-  const double stage_total = t1.total() - times0.total();
-  const json stages = {{"free_flight", (t1.free_flight - times0.free_flight) / stage_total},
-                       {"spheres", (t1.spheres - times0.spheres) / stage_total},
-                       {"neighbours", (t1.neighbours - times0.neighbours) / stage_total},
-                       {"narrow_phase", (t1.narrow_phase - times0.narrow_phase) / stage_total},
-                       {"solve", (t1.solve - times0.solve) / stage_total},
-                       {"noise", (t1.noise - times0.noise) / stage_total},
-                       {"projection", (t1.projection - times0.projection) / stage_total}};
-  out.push_back({{"dt", a.dt},
-          {"stage_fractions", stages},
-          {"sets", sets},
-          {"max_sweeps", m.max_sweeps},
-          {"velocity_tolerance", m.velocity_tolerance},
-          {"position_sweeps", m.position_sweeps},
-          {"transient", a.transient},
-          {"seconds", a.seconds},
-          {"rods", m.rod_count},
-          {"beads", m.bead_count},
-          {"bead_vxy", mean(beads)},
-          {"bead_vxy_error", block_error(beads)},
-          {"rod_vxy", mean(rods)},
-          {"rod_vxy_error", block_error(rods)},
-          {"rod_along", mean(along)},
-          {"rod_along_error", block_error(along)},
-          {"unresolved_per_step", double(unresolved) / double(steps)},
-          {"unresolved_per_contact", double(unresolved) / double(contacts)},
-          {"contacts_per_step", double(contacts) / double(steps)},
-          {"energy_clamps_per_step", double(clamps) / double(steps)},
-          {"mean_sweeps_per_step", double(sim.state().work.solver_sweeps - sweeps0) / double(total)},
-          {"max_sweeps_used", max_sweeps},
-          {"max_overlap_over_diameter", overlap},
-          {"cpu_per_sim_s", clock.cpu / simulated},
-          {"wall_per_sim_s", clock.wall / simulated}});
-  std::fprintf(stderr, "flock variant done\n");
+    const Model m = make_model(scene, sets, "flock");
+    Simulator sim(m, start);
+    const std::int64_t total = steps_for(a.seconds, a.dt);
+    const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
+    std::vector<double> beads, rods, along;
+    std::uint64_t unresolved = 0, steps = 0, clamps = 0, contacts = 0;
+    double overlap = 0;
+    const std::uint64_t sweeps0 = sim.state().work.solver_sweeps;
+    const StageTimes times0 = sim.times();
+    int max_sweeps = 0;
+    Clock clock;
+    for (std::int64_t i = 0; i < total; ++i) {
+      clock.start();
+      sim.step();
+      clock.stop();
+      if ((i + 1) % every)
+        continue;
+      const State& s = sim.state();
+      beads.push_back(mean_horizontal_speed(s.beads.velocity));
+      rods.push_back(mean_horizontal_speed(s.rods.velocity));
+      double u = 0;
+      for (std::size_t r = 0; r < s.rods.size(); ++r)
+        u += along_axis_speed(s, r) / double(s.rods.size());
+      along.push_back(u);
+      Diagnostics& d = sim.state().diagnostics;
+      unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
+      contacts += d.contact_steps;
+      overlap = std::max(overlap, d.max_overlap_over_diameter);
+      max_sweeps = std::max(max_sweeps, d.max_solver_sweeps);
+      d.reset();
+    }
+    sim.check_health();
+    const double simulated = double(total) * a.dt;
+    const StageTimes& t1 = sim.times();
+    const double stage_total = t1.total() - times0.total();
+    const json stages = {{"free_flight", (t1.free_flight - times0.free_flight) / stage_total},
+                         {"spheres", (t1.spheres - times0.spheres) / stage_total},
+                         {"neighbours", (t1.neighbours - times0.neighbours) / stage_total},
+                         {"narrow_phase", (t1.narrow_phase - times0.narrow_phase) / stage_total},
+                         {"solve", (t1.solve - times0.solve) / stage_total},
+                         {"noise", (t1.noise - times0.noise) / stage_total},
+                         {"projection", (t1.projection - times0.projection) / stage_total}};
+    out.push_back(
+        {{"dt", a.dt},
+         {"stage_fractions", stages},
+         {"sets", sets},
+         {"max_sweeps", m.max_sweeps},
+         {"velocity_tolerance", m.velocity_tolerance},
+         {"position_sweeps", m.position_sweeps},
+         {"transient", a.transient},
+         {"seconds", a.seconds},
+         {"rods", m.rod_count},
+         {"beads", m.bead_count},
+         {"bead_vxy", mean(beads)},
+         {"bead_vxy_error", block_error(beads)},
+         {"rod_vxy", mean(rods)},
+         {"rod_vxy_error", block_error(rods)},
+         {"rod_along", mean(along)},
+         {"rod_along_error", block_error(along)},
+         {"unresolved_per_step", double(unresolved) / double(steps)},
+         {"unresolved_per_contact", double(unresolved) / double(contacts)},
+         {"contacts_per_step", double(contacts) / double(steps)},
+         {"energy_clamps_per_step", double(clamps) / double(steps)},
+         {"mean_sweeps_per_step", double(sim.state().work.solver_sweeps - sweeps0) / double(total)},
+         {"max_sweeps_used", max_sweeps},
+         {"max_overlap_over_diameter", overlap},
+         {"cpu_per_sim_s", clock.cpu / simulated},
+         {"wall_per_sim_s", clock.wall / simulated}});
+    std::fprintf(stderr, "flock variant done\n");
   }
   return out;
 }
@@ -546,7 +565,8 @@ struct TauFit {
 TauFit fit_tau(const std::vector<double>& c, const std::vector<double>& msd,
                const std::vector<double>& t, double max_lag) {
   std::size_t last = 1;
-  for (std::size_t k = 1; k < c.size() && t[k] <= max_lag * (1 + 1e-9) && c[k] >= 0.3; ++k) last = k;
+  for (std::size_t k = 1; k < c.size() && t[k] <= max_lag * (1 + 1e-9) && c[k] >= 0.3; ++k)
+    last = k;
   double stl = 0, stt = 0, stm = 0;
   for (std::size_t k = 1; k <= last; ++k) {
     stl += t[k] * std::log(std::max(c[k], 1e-300));
@@ -577,22 +597,27 @@ json run_tau(const Args& a) {
   const std::size_t half = series.front().size() / 2, stride = std::max<std::size_t>(1, half / 200);
   std::vector<std::size_t> lags;
   std::vector<double> t;
-  for (std::size_t k = 0; k <= half; k += stride) lags.push_back(k), t.push_back(double(k) * a.sample);
+  for (std::size_t k = 0; k <= half; k += stride)
+    lags.push_back(k), t.push_back(double(k) * a.sample);
   std::vector<std::vector<double>> c(n), msd(n);
-  for (std::size_t i = 0; i < n; ++i) correlations(series[i], lags, c[i], msd[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    correlations(series[i], lags, c[i], msd[i]);
   auto pooled = [&](std::size_t skip, std::vector<double>* curve) {
     std::vector<double> cc(lags.size(), 0), mm(lags.size(), 0);
     const double w = 1.0 / double(skip < n ? n - 1 : n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (i == skip) continue;
-      for (std::size_t k = 0; k < lags.size(); ++k) cc[k] += w * c[i][k], mm[k] += w * msd[i][k];
+      if (i == skip)
+        continue;
+      for (std::size_t k = 0; k < lags.size(); ++k)
+        cc[k] += w * c[i][k], mm[k] += w * msd[i][k];
     }
-    if (curve) *curve = cc;
+    if (curve)
+      *curve = cc;
     return fit_tau(cc, mm, t, fit_lag);
   };
   std::vector<double> cc;
   const TauFit all = pooled(n, &cc);
-  std::vector<double> jt, jm;  // jackknife over starts
+  std::vector<double> jt, jm; // jackknife over starts
   for (std::size_t i = 0; i < n; ++i) {
     const TauFit f = pooled(i, nullptr);
     jt.push_back(f.tau), jm.push_back(f.tau_msd);
@@ -600,19 +625,25 @@ json run_tau(const Args& a) {
   auto jack = [&](const std::vector<double>& v) {
     const double m = mean(v);
     double s = 0;
-    for (double x : v) s += (x - m) * (x - m);
+    for (double x : v)
+      s += (x - m) * (x - m);
     return std::sqrt(s * double(n - 1) / double(n));
   };
   json per_seed = json::array();
   for (std::size_t i = 0; i < n; ++i) {
     const TauFit f = fit_tau(c[i], msd[i], t, fit_lag);
-    per_seed.push_back({{"seed", a.seed_first + i}, {"speed", speeds[i]}, {"tau", f.tau},
-                        {"tau_msd", f.tau_msd}, {"kicks_per_s", kicks[i]}});
+    per_seed.push_back({{"seed", a.seed_first + i},
+                        {"speed", speeds[i]},
+                        {"tau", f.tau},
+                        {"tau_msd", f.tau_msd},
+                        {"kicks_per_s", kicks[i]}});
   }
   json curve = json::array();
-  for (std::size_t k = 0; k < lags.size(); ++k) curve.push_back({t[k], cc[k]});
+  for (std::size_t k = 0; k < lags.size(); ++k)
+    curve.push_back({t[k], cc[k]});
   std::size_t end = 0;
-  while (end + 1 < t.size() && t[end] < all.window) ++end;
+  while (end + 1 < t.size() && t[end] < all.window)
+    ++end;
   return {{"eps", a.eps},
           {"dt", a.dt},
           {"sets", a.sets},
@@ -635,18 +666,24 @@ json run_tau(const Args& a) {
           {"wall_per_sim_s", wall / simulated}};
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   try {
     const Args a = parse(argc, argv);
     std::vector<json> out;
-    if (a.command == "impacts") out = {run_impacts(a)};
-    else if (a.command == "rod") out = {run_rods(a)};
-    else if (a.command == "bed") out = {run_bed(a)};
-    else if (a.command == "flock") out = run_flock(a);
-    else if (a.command == "tau") out = {run_tau(a)};
-    else throw std::runtime_error("unknown command " + a.command);
+    if (a.command == "impacts")
+      out = {run_impacts(a)};
+    else if (a.command == "rod")
+      out = {run_rods(a)};
+    else if (a.command == "bed")
+      out = {run_bed(a)};
+    else if (a.command == "flock")
+      out = run_flock(a);
+    else if (a.command == "tau")
+      out = {run_tau(a)};
+    else
+      throw std::runtime_error("unknown command " + a.command);
     for (json& line : out) {
       line["command"] = a.command;
       std::puts(line.dump().c_str());
