@@ -25,7 +25,8 @@
 
 namespace rodbead::analyses::figure {
 
-const char* const kHelp = R"(rb-figure: one of the paper's figures from analysis results (and trajectories)
+const char* const kHelp =
+    R"(rb-figure: one of the paper's figures from analysis results (and trajectories)
 
 usage: rb-figure --figure NAME --in FILE [--in FILE ...] --out FIGURE.h5 [options]
 
@@ -69,8 +70,8 @@ root attributes figure, caption, title and the options.
 )";
 
 std::string build_info() {
-  return build_info_json("rb-figure", {"analyses/reader", "analyses/common", "analyses/snapshot",
-                                       "analyses/figure"});
+  return build_info_json(
+      "rb-figure", {"analyses/reader", "analyses/common", "analyses/snapshot", "analyses/figure"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -191,22 +192,6 @@ std::string Result::text(const std::string& object, const std::string& name) con
     throw error(path_, "no attribute " + name + " on " + object);
   h5::Handle a = h5::attribute_handle(
       H5Aopen_by_name(as_hid(file_), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT));
-  // Read with the file type's character set (HDF5 1.10 converts no variable-length string
-  // between ASCII and UTF-8, and the results are written as UTF-8).
-  h5::Handle type = h5::type_handle(H5Aget_type(a.get()));
-  if (H5Tget_class(type.get()) != H5T_STRING)
-    throw error(path_, "attribute " + name + " on " + object + " is not a string");
-  if (H5Tis_variable_str(type.get()) > 0) {
-    h5::Handle memtype = h5::type_handle(H5Tcopy(H5T_C_S1));
-    H5Tset_size(memtype.get(), H5T_VARIABLE);
-    H5Tset_cset(memtype.get(), H5Tget_cset(type.get()));
-    char* value = nullptr;
-    if (H5Aread(a.get(), memtype.get(), &value) < 0 || value == nullptr)
-      throw error(path_, "attribute " + name + " on " + object + " is unreadable");
-    std::string out(value);
-    H5free_memory(value);
-    return out;
-  }
   try {
     return h5::read_string_attribute(a.get());
   } catch (const std::exception& e) {
@@ -479,10 +464,9 @@ std::string render_gnuplot(const std::string& body, int width, int height,
   const std::string err = read_file(dir.path + "/gnuplot.err");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string tail = err.size() > 1500 ? err.substr(err.size() - 1500) : err;
-    throw std::runtime_error(program + " failed (exit " +
-                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                             (WEXITSTATUS(status) == 127 ? "; is gnuplot installed?" : "") +
-                             "): " + tail);
+    throw std::runtime_error(
+        program + " failed (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+        (WEXITSTATUS(status) == 127 ? "; is gnuplot installed?" : "") + "): " + tail);
   }
   std::string png = read_file(dir.path + "/figure.png");
   if (png.size() < 8 || png.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0)
@@ -523,20 +507,31 @@ void write_bytes(hid_t file, const std::string& path, const std::string& bytes) 
   h5::Handle dcpl = h5::untracked_dataset_plist();
   h5::Handle d = h5::dataset_handle(H5Dcreate2(file, path.c_str(), H5T_NATIVE_UINT8, space.get(),
                                                H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
-  if (!d.valid() ||
-      (n > 0 && H5Dwrite(d.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) <
-                    0))
+  if (!d.valid() || (n > 0 && H5Dwrite(d.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                       bytes.data()) < 0))
     throw std::runtime_error("cannot write dataset " + path);
 }
 
 } // namespace
 
 void run_command(int argc, const char* const* argv) {
-  const reader::CommandLine cl(
-      argc, argv,
-      {{"--figure"}, {"--in", true}, {"--out"}, {"--title"}, {"--width"}, {"--height"},
-       {"--pixels"}, {"--columns"}, {"--first-letter"}, {"--series"}, {"--panel-a"},
-       {"--panel-b"}, {"--band-total"}, {"--band-rods"}, {"--k"}, {"--gnuplot"}});
+  const reader::CommandLine cl(argc, argv,
+                               {{"--figure"},
+                                {"--in", true},
+                                {"--out"},
+                                {"--title"},
+                                {"--width"},
+                                {"--height"},
+                                {"--pixels"},
+                                {"--columns"},
+                                {"--first-letter"},
+                                {"--series"},
+                                {"--panel-a"},
+                                {"--panel-b"},
+                                {"--band-total"},
+                                {"--band-rods"},
+                                {"--k"},
+                                {"--gnuplot"}});
   Options o;
   o.recipe = cl.text("--figure");
   const auto names = recipe_names();

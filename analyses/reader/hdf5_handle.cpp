@@ -39,9 +39,13 @@ std::string read_string_attribute(hid_t attribute) {
   Handle type = type_handle(H5Aget_type(attribute));
   if (H5Tget_class(type.get()) != H5T_STRING)
     throw std::runtime_error("not a string attribute");
+  // The memory type takes the file type's character set: HDF5 1.10 converts no string between
+  // ASCII and UTF-8, so a UTF-8 attribute read as ASCII fails with "no conversion path".
+  const H5T_cset_t cset = H5Tget_cset(type.get());
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle memtype = type_handle(H5Tcopy(H5T_C_S1));
     H5Tset_size(memtype.get(), H5T_VARIABLE);
+    H5Tset_cset(memtype.get(), cset);
     char* text = nullptr;
     if (H5Aread(attribute, memtype.get(), &text) < 0 || text == nullptr)
       throw std::runtime_error("unreadable string attribute");
@@ -55,6 +59,7 @@ std::string read_string_attribute(hid_t attribute) {
   std::string out(size + 1, '\0');
   Handle memtype = type_handle(H5Tcopy(H5T_C_S1));
   H5Tset_size(memtype.get(), size + 1);
+  H5Tset_cset(memtype.get(), cset);
   if (H5Aread(attribute, memtype.get(), out.data()) < 0)
     throw std::runtime_error("unreadable string attribute");
   out.resize(out.find('\0'));

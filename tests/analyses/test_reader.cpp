@@ -11,6 +11,7 @@
 
 #include "command_line.hpp"
 #include "geometry.hpp"
+#include "hdf5_handle.hpp"
 #include "synthetic_h5md.hpp"
 #include "trajectory.hpp"
 
@@ -220,5 +221,35 @@ TEST(Hdf5, ReadsAFullLengthNullPaddedStringWhole) {
   EXPECT_EQ(h5::read_string_attribute(attribute.get()), "rodbead");
   attribute.reset();
   file.reset();
+  std::filesystem::remove(path);
+}
+
+TEST(Hdf5Handle, ReadsUtf8StringAttributesOfEitherLength) {
+  // The analyses write UTF-8 attributes; an ASCII memory type has no conversion path to them in
+  // HDF5 1.10, so the reader must take the file type's character set. Written, closed, reopened.
+  const std::string path = synthetic::temp_path("utf8_attributes.h5");
+  {
+    h5::Handle file =
+        h5::file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    h5::Handle space = h5::space_handle(H5Screate(H5S_SCALAR));
+    h5::Handle variable = h5::type_handle(H5Tcopy(H5T_C_S1));
+    H5Tset_size(variable.get(), H5T_VARIABLE);
+    H5Tset_cset(variable.get(), H5T_CSET_UTF8);
+    const char* text = "Φ_r = 0.11";
+    h5::Handle a = h5::attribute_handle(
+        H5Acreate2(file.get(), "variable", variable.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+    H5Awrite(a.get(), variable.get(), &text);
+    h5::Handle fixed = h5::type_handle(H5Tcopy(H5T_C_S1));
+    H5Tset_size(fixed.get(), std::string(text).size());
+    H5Tset_cset(fixed.get(), H5T_CSET_UTF8);
+    h5::Handle b = h5::attribute_handle(
+        H5Acreate2(file.get(), "fixed", fixed.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+    H5Awrite(b.get(), fixed.get(), text);
+  }
+  h5::Handle file = h5::file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  for (const char* name : {"variable", "fixed"}) {
+    h5::Handle a = h5::attribute_handle(H5Aopen(file.get(), name, H5P_DEFAULT));
+    EXPECT_EQ(h5::read_string_attribute(a.get()), "Φ_r = 0.11") << name;
+  }
   std::filesystem::remove(path);
 }
