@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "rodbead/model.hpp"
+#include "rodbead/simulator.hpp"
 
 namespace rodbead::testing {
 
@@ -49,6 +50,31 @@ inline double impact_time_in_step(const Model& m, double t, double z, double vz)
   for (int i = 0; i < 100; ++i)
     (gap(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
   return t + hi;
+}
+
+// A simulator holding one bead released at rest with its bottom h0 above the plate at t = 0.
+inline Simulator released_bead(const Model& m, double h0) {
+  State s;
+  s.beads.resize(1);
+  s.beads.position[0] = Vec3(20, 20, m.base_height(0) + m.bead_radius + h0);
+  return Simulator(m, s);
+}
+
+// Steps `sim` (one bead) until `count` impacts or 0.2 s; returns the impact times of the engine's
+// trajectory: in each step where the vertical velocity jumps up, the time within the step at
+// which the ballistic flight from the step's start meets the plate (so that a comparison
+// measures the dynamics, not the time grid).
+inline std::vector<double> engine_impacts(Simulator& sim, int count) {
+  const Model& m = sim.model();
+  std::vector<double> impacts;
+  while (int(impacts.size()) < count && sim.state().time < 0.2) {
+    const double t = sim.state().time, z = sim.state().beads.position[0].z();
+    const double vz = sim.state().beads.velocity[0].z();
+    sim.step();
+    if (sim.state().beads.velocity[0].z() > vz)
+      impacts.push_back(impact_time_in_step(m, t, z, vz));
+  }
+  return impacts;
 }
 
 } // namespace rodbead::testing

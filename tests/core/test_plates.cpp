@@ -33,26 +33,12 @@ TEST(Plates, BeadAtRestOnStillPlateStaysAtRest) {
 
 namespace {
 
-// Impact times of the engine's trajectory: in each step where the bead's vertical velocity jumps
-// up, the time within the step at which its ballistic flight from the step's start meets the
-// plate (so that the comparison measures the dynamics, not the time grid).
 std::vector<double> engine_impacts(double dt, double h0, int count) {
   const Model m = model_with({{"beads", {{"count", 1}}},
                               {"plates", {{"lid", false}}},
                               {"time", {{"dt", dt}, {"output_interval", 0.01}}}});
-  State s = rodbead::testing::empty_state(m);
-  s.beads.position[0] = Vec3(20, 20, m.base_height(0) + m.bead_radius + h0);
-  Simulator sim(m, s);
-  std::vector<double> impacts;
-  while (int(impacts.size()) < count && sim.state().time < 0.2) {
-    const double t = sim.state().time, z = sim.state().beads.position[0].z();
-    const double vz = sim.state().beads.velocity[0].z();
-    sim.step();
-    if (sim.state().beads.velocity[0].z() <= vz)
-      continue;
-    impacts.push_back(rodbead::testing::impact_time_in_step(m, t, z, vz));
-  }
-  return impacts;
+  Simulator sim = rodbead::testing::released_bead(m, h0);
+  return rodbead::testing::engine_impacts(sim, count);
 }
 
 double worst_error(const std::vector<double>& a, const std::vector<double>& b) {

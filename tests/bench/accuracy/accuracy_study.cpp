@@ -165,23 +165,10 @@ double block_error(std::vector<double> x) {
 
 // ---------------------------------------------------------------------------------- impacts
 
-// The engine's first `count` impact times for a release height h0: in each step where the bead's
-// vertical velocity jumps up, the time within the step at which its ballistic flight from the
-// step's start meets the plate (the comparison measures the dynamics, not the time grid).
+// The engine's first `count` impact times for a release height h0 (bouncing_bead.hpp).
 std::vector<double> engine_impacts(const Model& m, double h0, int count, Clock* clock) {
-  State s;
-  s.beads.resize(1);
-  s.beads.position[0] = Vec3(20, 20, m.base_height(0) + m.bead_radius + h0);
-  Simulator sim(m, s);
-  std::vector<double> impacts;
-  while (int(impacts.size()) < count && sim.state().time < 0.2) {
-    const double t = sim.state().time, z = sim.state().beads.position[0].z();
-    const double vz = sim.state().beads.velocity[0].z();
-    sim.step();
-    if (sim.state().beads.velocity[0].z() <= vz)
-      continue;
-    impacts.push_back(rodbead::testing::impact_time_in_step(m, t, z, vz));
-  }
+  Simulator sim = rodbead::testing::released_bead(m, h0);
+  const std::vector<double> impacts = rodbead::testing::engine_impacts(sim, count);
   if (clock) { // cost: the same bead, stepped on for 0.2 s of bouncing
     clock->start();
     for (std::int64_t i = 0, n = steps_for(0.2, m.dt); i < n; ++i)
