@@ -78,7 +78,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
   nlohmann::json scene = bench.scene;
   apply_overrides(scene, overrides);
   Simulator sim(build_model(scene, std::string("bench scene ") + bench.name));
-  stir_beads(sim.state());
+  stir_beads(sim.mutable_state());
   for (long i = 0; i < warmup; ++i)
     sim.step();
   const WorkCounters before = sim.state().work;

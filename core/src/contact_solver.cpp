@@ -34,6 +34,15 @@
 //
 // Contacts approaching slower than the restitution threshold (a resting contact builds up about
 // (1 + Gamma) g dt per step) are perfectly inelastic: no micro-bouncing of resting contacts.
+//
+// Isolated sphere contacts (most contacts of a bead bed: a bead on a plate, two beads meeting,
+// with neither bead touching anything else this step) take a closed-form path. Both lever arms
+// lie along n, so K is diagonal in (n, t):  k_n = 1/m_a + 1/m_b,
+// k_t = k_n + |r_a|^2 / I_a + |r_b|^2 / I_b,  and each phase above is one exact update (the
+// line-search step is 1: for diagonal K both the normal and the clipped tangential update
+// minimise dE along their own direction). No energy guard is needed: for a central contact with
+// e <= 1 the normal impulse cannot raise the energy and the tangential impulse only brings u_t
+// towards zero.
 #include "contact_solver.hpp"
 
 #include <algorithm>
@@ -269,6 +278,101 @@ std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v) {
   return clamps;
 }
 
+// Bodies of an isolated sphere contact: velocities, lever arms, inverse mass and inertia (b is
+// absent, inverse mass zero, for a wall).
+struct SpherePairBodies {
+  Vec3 *va, *wa, *vb = nullptr, *wb = nullptr;
+  Vec3 ra, rb = Vec3::Zero();
+  double inv_ma, inv_ia, inv_mb = 0, inv_ib = 0;
+
+  Vec3 velocity(double wall_v) const {
+    Vec3 u = *va + wa->cross(ra);
+    if (vb)
+      u -= *vb + wb->cross(rb);
+    else
+      u.z() -= wall_v;
+    return u;
+  }
+  void apply(const Vec3& p) {
+    *va += inv_ma * p;
+    *wa += inv_ia * ra.cross(p);
+    if (!vb)
+      return;
+    *vb -= inv_mb * p;
+    *wb -= inv_ib * rb.cross(p);
+  }
+};
+
+// The tangential impulse that stops the slip u_t, clipped to the Coulomb disk of radius `limit`.
+Vec3 coulomb(const Vec3& u, const Vec3& n, double k_t, double limit, const Vec3& pt) {
+  const Vec3 ut = u - u.dot(n) * n;
+  Vec3 next = pt - ut / k_t;
+  const double size = next.norm();
+  if (size > limit)
+    next *= limit / size;
+  return next;
+}
+
+// Closed-form compression and restitution of one isolated sphere contact (see the top of the
+// file). Returns the approach speed; counts an unresolved contact.
+double solve_isolated(const Model& m, State& s, const Contact& c, double wall_v,
+                      SolveReport& report) {
+  SpherePairBodies b{&body_velocity(m, s, c.body_a),
+                     &body_angular_velocity(m, s, c.body_a),
+                     nullptr,
+                     nullptr,
+                     c.point - body_position(m, s, c.body_a),
+                     Vec3::Zero(),
+                     1 / m.bead_mass,
+                     1 / m.bead_inertia};
+  if (c.body_b >= 0) {
+    b.vb = &body_velocity(m, s, c.body_b);
+    b.wb = &body_angular_velocity(m, s, c.body_b);
+    b.rb = c.point - (body_position(m, s, c.body_b) + c.shift_b);
+    b.inv_mb = 1 / m.bead_mass;
+    b.inv_ib = 1 / m.bead_inertia;
+  }
+  const Vec3& n = c.normal;
+  const double k_n = b.inv_ma + b.inv_mb;
+  const double k_t = k_n + b.ra.squaredNorm() * b.inv_ia + b.rb.squaredNorm() * b.inv_ib;
+  const Vec3 u = b.velocity(wall_v);
+  const double approach = std::max(0.0, -u.dot(n));
+  const double pn_c = approach / k_n;
+  const double mu = c.material.mu;
+  const Vec3 pt_c = mu > 0 ? coulomb(u, n, k_t, mu * pn_c, Vec3::Zero()) : Vec3::Zero();
+  b.apply(pn_c * n + pt_c);
+  if (approach > m.restitution_threshold && c.material.e > 0) {
+    const Vec3 u1 = b.velocity(wall_v);
+    const double pn_r = std::max(0.0, (c.material.e * approach - u1.dot(n)) / k_n);
+    const Vec3 pt_r = mu > 0 ? coulomb(u1, n, k_t, mu * (pn_c + pn_r), pt_c) : pt_c;
+    b.apply(pn_r * n + (pt_r - pt_c));
+  }
+  if (b.velocity(wall_v).dot(n) < -m.velocity_tolerance)
+    ++report.unresolved;
+  return approach;
+}
+
+// Marks the contacts whose bodies are beads touching nothing else this step.
+void mark_isolated(const Model& m, const std::vector<Contact>& contacts, SolverWorkspace& ws) {
+  ws.contacts_of_body.resize(m.rod_count + m.bead_count, 0);
+  for (const Contact& c : contacts) {
+    ++ws.contacts_of_body[c.body_a];
+    if (c.body_b >= 0)
+      ++ws.contacts_of_body[c.body_b];
+  }
+  ws.isolated.resize(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Contact& c = contacts[i];
+    auto lone_bead = [&](int body) { return !is_rod(m, body) && ws.contacts_of_body[body] == 1; };
+    ws.isolated[i] = lone_bead(c.body_a) && (c.body_b < 0 || lone_bead(c.body_b));
+  }
+  for (const Contact& c : contacts) {
+    ws.contacts_of_body[c.body_a] = 0;
+    if (c.body_b >= 0)
+      ws.contacts_of_body[c.body_b] = 0;
+  }
+}
+
 } // namespace
 
 SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>& contacts,
@@ -276,19 +380,30 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   SolveReport report;
   if (contacts.empty())
     return report;
+  mark_isolated(m, contacts, ws);
+  ws.approach_speed.resize(contacts.size());
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
   ws.bodies.clear();
   ws.constraints.clear();
   ws.island_parent.resize(2 * contacts.size());
   for (std::size_t i = 0; i < ws.island_parent.size(); ++i)
     ws.island_parent[i] = int(i);
-  for (const auto& contact : contacts)
-    ws.constraints.push_back(make_constraint(m, s, contact, wall_v, ws));
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    if (ws.isolated[i]) {
+      ws.approach_speed[i] = solve_isolated(m, s, contacts[i], wall_v, report);
+      report.sweeps = std::max(report.sweeps, 1);
+      continue;
+    }
+    ws.constraints.push_back(make_constraint(m, s, contacts[i], wall_v, ws));
+    ws.approach_speed[i] = ws.constraints.back().approach_speed;
+  }
+  if (ws.constraints.empty())
+    return report;
   for (auto& b : ws.bodies)
     b.island = find_island(ws.island_parent, b.island);
   order_by_island(ws);
 
-  report.sweeps = run_sweeps(m, ws, wall_v, false);
+  report.sweeps = std::max(report.sweeps, run_sweeps(m, ws, wall_v, false));
   for (auto& b : ws.bodies) {
     b.v_compressed = b.v;
     b.w_compressed = b.w;

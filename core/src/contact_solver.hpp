@@ -34,9 +34,14 @@ struct ContactConstraint {
 };
 
 struct SolverWorkspace {
+  // Per contact, in contact order: the normal approach speed before the solve (read by the plate
+  // noise) and whether it was solved in closed form as an isolated sphere contact.
+  std::vector<double> approach_speed;
+  std::vector<char> isolated;
+  std::vector<int> contacts_of_body; // per global body id, zero between steps
   std::vector<SolverBody> bodies;
-  std::vector<ContactConstraint> constraints;
-  std::vector<int> local_index; // global body id -> solver body, -1 when absent
+  std::vector<ContactConstraint> constraints; // the contacts of the general path
+  std::vector<int> local_index;               // global body id -> solver body, -1 when absent
   std::vector<int> island_parent;
   std::vector<int> island_order; // constraint indices grouped by island
   std::vector<double> island_energy_before, island_a, island_b, island_energy_compressed;
@@ -66,8 +71,11 @@ struct ProjectionWorkspace {
 
 // Removes residual overlap by moving bodies along contact normals (Jacobi, then Gauss-Seidel
 // sweeps: overlap_projection.cpp). Velocities are untouched, so no kinetic energy is added.
-// Returns the largest remaining overlap divided by the smaller diameter of the pair.
+// `isolated` (per contact, from the solver) marks sphere contacts whose bodies touch nothing
+// else: each is removed exactly in one move. Returns the largest remaining overlap divided by
+// the smaller diameter of the pair.
 double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
-                        double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws);
+                        const std::vector<char>& isolated, double base_z, double lid_z, int sweeps,
+                        ProjectionWorkspace& ws);
 
 } // namespace rodbead

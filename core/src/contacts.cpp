@@ -1,16 +1,16 @@
-// Narrow phase; see contacts.hpp. Each pass runs only when the scene needs it: the lid pass only
-// with a lid, the lateral-wall pass only with a lateral boundary.
+// Narrow phase; see contacts.hpp. The lid test runs only with a lid, the lateral-wall tests only
+// with a lateral boundary.
 #include "contacts.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rodbead {
 namespace {
 
-Material pair_material(const Model& m) {
-  return m.particle_particle;
-}
+constexpr double kBoundMargin = 1 + 1e-9; // relative, on every closing-speed bound
+constexpr double kRoundoff = 1e-12;       // mm per step: round-off of unwrapped positions
 
 Material plate_material(const Model& m, const Spheres& s, std::size_t i) {
   return s.is_rod_sphere(i) ? m.rod_plate : m.bead_wall;
@@ -20,81 +20,166 @@ Material side_material(const Model& m, const Spheres& s, std::size_t i) {
   return s.is_rod_sphere(i) ? m.rod_boundary : m.bead_wall;
 }
 
-std::uint64_t sphere_pairs(const Model& m, const Spheres& s, NeighbourList& list,
-                           std::vector<Contact>& out) {
-  return for_touching_pairs(
-      s, list, [&](const SpherePair& p, double dx, double dy, double dz, double d2) {
-        const SphereCentre& a = s.centre[p.first];
-        const double reach = a.radius + s.centre[p.second].radius;
-        const double d = std::sqrt(d2);
-        const Vec3 normal = d > 0 ? Vec3(dx / d, dy / d, dz / d) : Vec3::UnitZ();
-        const double gap = d - reach;
-        out.push_back({ContactKind::particle, p.first, p.second, s.body[p.first], s.body[p.second],
-                       normal, Vec3(a.x, a.y, a.z) - normal * (a.radius + 0.5 * gap), gap,
-                       pair_material(m), Vec3(p.shift_x, p.shift_y, 0)});
-      });
+Contact pair_contact(const Model& m, const Spheres& s, const SpherePair& p, double dx, double dy,
+                     double dz, double d2) {
+  const double* a = s.centre(p.first);
+  const double d = std::sqrt(d2);
+  const Vec3 normal = d > 0 ? Vec3(dx / d, dy / d, dz / d) : Vec3::UnitZ();
+  const double gap = d - p.reach;
+  return {ContactKind::particle,
+          p.first,
+          p.second,
+          s.body(p.first),
+          s.body(p.second),
+          normal,
+          Vec3(a[0], a[1], a[2]) - normal * (s.radius(p.first) + 0.5 * gap),
+          gap,
+          m.particle_particle,
+          Vec3(p.shift_x, p.shift_y, 0)};
 }
 
-// Base and (if present) lid in one pass over the spheres: the gap tests are two subtractions and
-// nearly always fail, so one loop costs little more than the base alone.
-void plates(const Model& m, const Spheres& s, double base_z, double lid_z,
-            std::vector<Contact>& out) {
-  const bool lid = m.lid;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const SphereCentre& c = s.centre[i];
-    const double below = c.z - c.radius - base_z, above = lid_z - c.z - c.radius;
-    if (below < 0)
-      out.push_back({ContactKind::base, std::int32_t(i), -1, s.body[i], -1, Vec3::UnitZ(),
-                     Vec3(c.x, c.y, base_z), below, plate_material(m, s, i), Vec3::Zero()});
-    if (lid && above < 0)
-      out.push_back({ContactKind::lid, std::int32_t(i), -1, s.body[i], -1, -Vec3::UnitZ(),
-                     Vec3(c.x, c.y, lid_z), above, plate_material(m, s, i), Vec3::Zero()});
+// Centre-to-centre vector first - second of a pair and its squared length.
+inline double pair_distance2(const Spheres& s, const SpherePair& p, double& dx, double& dy,
+                             double& dz) {
+  const double* a = s.centre(p.first);
+  const double* b = s.centre(p.second);
+  dx = a[0] - (b[0] + p.shift_x);
+  dy = a[1] - (b[1] + p.shift_y);
+  dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// Tests one pair: records a contact if it overlaps; returns the steps until its next test.
+std::int64_t test_pair(const Model& m, const Spheres& s, const SpherePair& p,
+                       std::vector<Contact>& out) {
+  double dx, dy, dz;
+  const double d2 = pair_distance2(s, p, dx, dy, dz);
+  if (d2 < p.reach * p.reach) {
+    out.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
+    return 1;
   }
+  const double closing = ((s.body_velocity(p.first) - s.body_velocity(p.second)).norm() +
+                          s.swing(p.first) + s.swing(p.second)) *
+                             m.dt * kBoundMargin +
+                         kRoundoff;
+  return steps_to_close(std::sqrt(d2) - p.reach, closing);
 }
 
-void lateral_wall(const Model& m, const Spheres& s, std::vector<Contact>& out) {
-  const double c = 0.5 * m.box_length;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const SphereCentre& sc = s.centre[i];
-    const double rx = sc.x - c, ry = sc.y - c;
-    const double rho = std::hypot(rx, ry);
+struct WallBounds {
+  double base_z, lid_z;
+  double vertical_extra; // mm/s: the plates' peak speed plus gravity's gain over the horizon
+};
+
+// Tests sphere i against the base, the lid and the lateral wall the scene has; returns the steps
+// until its next test.
+std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const WallBounds& w,
+                        ContactScratch& out) {
+  const double* c = s.centre(i);
+  const double r = s.radius(i);
+  const std::int32_t id = std::int32_t(i), body = s.body(i);
+  const double below = c[2] - r - w.base_z;
+  const double above = m.lid ? w.lid_z - c[2] - r : std::numeric_limits<double>::infinity();
+  bool touching = false;
+  if (below < 0) {
+    out.walls.push_back({ContactKind::base, id, -1, body, -1, Vec3::UnitZ(),
+                         Vec3(c[0], c[1], w.base_z), below, plate_material(m, s, i), Vec3::Zero()});
+    touching = true;
+  }
+  if (above < 0) {
+    out.walls.push_back({ContactKind::lid, id, -1, body, -1, -Vec3::UnitZ(),
+                         Vec3(c[0], c[1], w.lid_z), above, plate_material(m, s, i), Vec3::Zero()});
+    touching = true;
+  }
+  const Vec3& v = s.body_velocity(i);
+  const double swing = s.swing(i);
+  const double vertical = (std::abs(v.z()) + swing + w.vertical_extra) * m.dt * kBoundMargin;
+  std::int64_t wait = steps_to_close(std::min(below, above), vertical + kRoundoff);
+  if (!m.periodic()) {
+    const double mid = 0.5 * m.box_length;
+    const double rx = c[0] - mid, ry = c[1] - mid, rho = std::hypot(rx, ry);
     const Vec3 radial = rho > 0 ? Vec3(rx / rho, ry / rho, 0) : Vec3::UnitX();
-    const double outer_gap = m.boundary_outer_radius - rho - sc.radius;
-    if (outer_gap < 0)
-      out.push_back({ContactKind::outer_wall, std::int32_t(i), -1, s.body[i], -1, -radial,
-                     Vec3(c, c, sc.z) + radial * m.boundary_outer_radius, outer_gap,
-                     side_material(m, s, i), Vec3::Zero()});
-    if (m.boundary != LateralBoundary::annulus)
-      continue;
-    const double inner_gap = rho - m.boundary_inner_radius - sc.radius;
-    if (inner_gap < 0)
-      out.push_back({ContactKind::inner_wall, std::int32_t(i), -1, s.body[i], -1, radial,
-                     Vec3(c, c, sc.z) + radial * m.boundary_inner_radius, inner_gap,
-                     side_material(m, s, i), Vec3::Zero()});
+    double lateral = m.boundary_outer_radius - rho - r;
+    if (lateral < 0) {
+      out.sides.push_back({ContactKind::outer_wall, id, -1, body, -1, -radial,
+                           Vec3(mid, mid, c[2]) + radial * m.boundary_outer_radius, lateral,
+                           side_material(m, s, i), Vec3::Zero()});
+      touching = true;
+    }
+    if (m.boundary == LateralBoundary::annulus) {
+      const double inner = rho - m.boundary_inner_radius - r;
+      if (inner < 0) {
+        out.sides.push_back({ContactKind::inner_wall, id, -1, body, -1, radial,
+                             Vec3(mid, mid, c[2]) + radial * m.boundary_inner_radius, inner,
+                             side_material(m, s, i), Vec3::Zero()});
+        touching = true;
+      }
+      lateral = std::min(lateral, inner);
+    }
+    const double horizontal = (std::hypot(v.x(), v.y()) + swing) * m.dt * kBoundMargin;
+    wait = std::min(wait, steps_to_close(lateral, horizontal + kRoundoff));
   }
+  return touching ? 1 : wait;
 }
 
-bool pair_order(const Contact& a, const Contact& b) {
-  return a.sphere_a != b.sphere_a ? a.sphere_a < b.sphere_a : a.sphere_b < b.sphere_b;
+bool contact_order(const Contact& a, const Contact& b) {
+  if (a.sphere_a != b.sphere_a)
+    return a.sphere_a < b.sphere_a;
+  return a.kind != b.kind ? a.kind < b.kind : a.sphere_b < b.sphere_b;
+}
+
+// Model::check_schedule: tests every listed pair and every sphere's walls, and counts the
+// contacts the schedule did not find, and the spheres that moved farther in the plane since the
+// list's build than the drift bound says (the list could then miss a pair).
+std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourList& list,
+                              const WallBounds& w, std::size_t found) {
+  std::uint64_t misses = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double* c = s.centre(i);
+    const double moved =
+        std::hypot(c[0] - list.check_anchor[2 * i], c[1] - list.check_anchor[2 * i + 1]);
+    misses += moved > list.drift + kRoundoff;
+  }
+  std::vector<Contact> all;
+  for (const SpherePair& p : list.pairs) {
+    double dx, dy, dz;
+    const double d2 = pair_distance2(s, p, dx, dy, dz);
+    if (d2 < p.reach * p.reach)
+      all.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
+  }
+  ContactScratch walls;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    test_walls(m, s, i, w, walls);
+  const std::size_t total = all.size() + walls.walls.size() + walls.sides.size();
+  return misses + (total > found ? total - found : 0);
 }
 
 } // namespace
 
 void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double base_z,
-                   double lid_z, std::vector<Contact>& contacts, ContactCounts& counts) {
+                   double lid_z, std::int64_t now, std::vector<Contact>& contacts,
+                   ContactScratch& scratch, ContactCounts& counts) {
   contacts.clear();
-  counts.pair_checks += sphere_pairs(m, s, list, contacts);
-  // Pairs come in schedule order, which depends on history: sort them. The wall passes below
-  // append in sphere order (base and lid interleaved per sphere), which is deterministic too.
-  std::sort(contacts.begin(), contacts.end(), pair_order);
-  plates(m, s, base_z, lid_z, contacts);
-  counts.plate_checks += s.size();
+  counts.pair_checks += list.pair_schedule.for_due(
+      now, [&](std::int32_t p) { return test_pair(m, s, list.pairs[p], contacts); });
+  // Pairs come in schedule order, which depends on history: sort them, and the walls likewise.
+  std::sort(contacts.begin(), contacts.end(), contact_order);
+  const double horizon = double(TimingWheel::kHorizon) * m.dt;
+  const WallBounds w{base_z, lid_z, m.amplitude * m.omega() + std::abs(m.gravity) * horizon};
+  scratch.walls.clear();
+  scratch.sides.clear();
+  const std::uint64_t tested = list.wall_schedule.for_due(
+      now, [&](std::int32_t i) { return test_walls(m, s, std::size_t(i), w, scratch); });
+  std::sort(scratch.walls.begin(), scratch.walls.end(), contact_order);
+  std::sort(scratch.sides.begin(), scratch.sides.end(), contact_order);
+  contacts.insert(contacts.end(), scratch.walls.begin(), scratch.walls.end());
+  contacts.insert(contacts.end(), scratch.sides.begin(), scratch.sides.end());
+  counts.plate_checks += tested;
   if (m.lid)
-    counts.lid_checks += s.size();
-  if (!m.periodic()) {
-    lateral_wall(m, s, contacts);
-    counts.boundary_checks += s.size();
-  }
+    counts.lid_checks += tested;
+  if (!m.periodic())
+    counts.boundary_checks += tested;
+  if (m.check_schedule)
+    counts.schedule_misses += schedule_misses(m, s, list, w, contacts.size());
 }
 
 } // namespace rodbead

@@ -1,9 +1,11 @@
 #pragma once
 // Narrow phase: the list of active contacts of one step. A contact is a pair of touching or
 // overlapping spheres of different bodies, or a sphere touching the base, the lid or the lateral
-// wall. Contacts are listed in an order that depends only on the configuration (sphere pairs
-// sorted by their sphere ids, then plate and wall contacts in sphere order), never on how they
-// were found, so that the Gauss-Seidel solver's result is reproducible.
+// wall. Only the pairs and spheres whose schedule says they could touch are tested
+// (neighbour_list.hpp). Contacts are listed in an order that depends only on the configuration
+// (sphere pairs sorted by their sphere ids, then plate contacts and lateral-wall contacts in
+// sphere order), never on how they were found, so that the Gauss-Seidel solver's result is
+// reproducible.
 #include <cstdint>
 #include <vector>
 
@@ -33,11 +35,17 @@ struct Contact {
 
 struct ContactCounts {
   std::uint64_t pair_checks = 0, plate_checks = 0, lid_checks = 0, boundary_checks = 0;
+  std::uint64_t schedule_misses = 0; // with Model::check_schedule: contacts the schedule skipped
 };
 
-// Fills `contacts` (cleared first) with every contact of the current configuration.
-// base_z and lid_z are the plate heights now.
+struct ContactScratch {
+  std::vector<Contact> walls, sides; // plate and lateral-wall contacts before sorting
+};
+
+// Fills `contacts` (cleared first) with every contact of the current configuration at step
+// `now`. base_z and lid_z are the plate heights now.
 void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& list, double base_z,
-                   double lid_z, std::vector<Contact>& contacts, ContactCounts& counts);
+                   double lid_z, std::int64_t now, std::vector<Contact>& contacts,
+                   ContactScratch& scratch, ContactCounts& counts);
 
 } // namespace rodbead

@@ -1,4 +1,4 @@
-// Cell-list construction of the Verlet pair list; see neighbour_list.hpp.
+// Cell-list construction of the Verlet pair list and its drift bound; see neighbour_list.hpp.
 #include "neighbour_list.hpp"
 
 #include <algorithm>
@@ -7,7 +7,9 @@
 namespace rodbead {
 namespace {
 
-constexpr std::size_t kWheelSlots = 256; // a power of two; longest wait between two tests, in steps
+// Relative margin on every speed bound: the bounds are exact in exact arithmetic, and round-off
+// in the positions' updates is of order 1e-16 relative.
+constexpr double kBoundMargin = 1 + 1e-9;
 
 double wrap(double x, double box) {
   return x - box * std::floor(x / box);
@@ -24,9 +26,10 @@ Grid make_grid(const Spheres& s, const NeighbourList& list, double reach) {
     return {n, 0, list.box / n};
   }
   double lo = 0, hi = list.box;
-  for (const SphereCentre& c : s.centre) { // particles stay inside the lateral wall
-    lo = std::min({lo, c.x, c.y});
-    hi = std::max({hi, c.x, c.y});
+  for (std::size_t i = 0; i < s.size(); ++i) { // particles stay inside the lateral wall
+    const double* c = s.centre(i);
+    lo = std::min({lo, c[0], c[1]});
+    hi = std::max({hi, c[0], c[1]});
   }
   const int n = std::max(1, int(std::floor((hi - lo) / reach)));
   return {n, lo, (hi - lo) / n * (1 + 1e-12)};
@@ -43,8 +46,8 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
   list.sphere_cell.resize(s.size());
   list.cell_items.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const SphereCentre& c = s.centre[i];
-    list.sphere_cell[i] = cell_coord(c.y, g, list) * n + cell_coord(c.x, g, list);
+    const double* c = s.centre(i);
+    list.sphere_cell[i] = cell_coord(c[1], g, list) * n + cell_coord(c[0], g, list);
     ++list.cell_start[list.sphere_cell[i] + 1];
   }
   for (std::size_t c = 1; c < list.cell_start.size(); ++c)
@@ -55,22 +58,24 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
 }
 
 void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell) {
-  const SphereCentre& a = s.centre[i];
+  const double* a = s.centre(i);
+  const double ra = s.radius(i);
+  const std::int32_t body_i = s.body(i);
   for (int k = list.cell_start[cell]; k < list.cell_start[cell + 1]; ++k) {
     const int j = list.cell_items[k];
-    if (j <= i || s.body[i] == s.body[j])
+    if (j <= i || body_i == s.body(j))
       continue;
-    const SphereCentre& b = s.centre[j];
-    double dx = b.x - a.x, dy = b.y - a.y;
+    const double* b = s.centre(j);
+    double dx = b[0] - a[0], dy = b[1] - a[1];
     const double sx = list.periodic ? -list.box * std::round(dx / list.box) : 0;
     const double sy = list.periodic ? -list.box * std::round(dy / list.box) : 0;
     dx += sx;
     dy += sy;
-    const double dz = b.z - a.z;
-    const double reach = a.radius + b.radius + list.skin;
-    if (dx * dx + dy * dy + dz * dz > reach * reach)
+    const double reach = ra + s.radius(j);
+    const double listed = reach + list.skin;
+    if (dx * dx + dy * dy > listed * listed)
       continue;
-    list.pairs.push_back({i, j, sx, sy});
+    list.pairs.push_back({i, j, sx, sy, reach});
   }
 }
 
@@ -93,33 +98,91 @@ void collect_pairs(const Spheres& s, const Grid& g, NeighbourList& list) {
   }
 }
 
+// Sphere -> pair indices, for bringing a touched body's pairs forward.
+void index_pairs_by_sphere(const Spheres& s, NeighbourList& list) {
+  list.pair_start.assign(s.size() + 1, 0);
+  for (const SpherePair& p : list.pairs) {
+    ++list.pair_start[p.first + 1];
+    ++list.pair_start[p.second + 1];
+  }
+  for (std::size_t i = 1; i < list.pair_start.size(); ++i)
+    list.pair_start[i] += list.pair_start[i - 1];
+  list.cell_fill.assign(list.pair_start.begin(), list.pair_start.end() - 1);
+  list.pair_index.resize(2 * list.pairs.size());
+  for (std::size_t p = 0; p < list.pairs.size(); ++p) {
+    list.pair_index[list.cell_fill[list.pairs[p].first]++] = std::int32_t(p);
+    list.pair_index[list.cell_fill[list.pairs[p].second]++] = std::int32_t(p);
+  }
+}
+
+double fastest_horizontal_speed(const State& state, const Spheres& s) {
+  double fastest = 0;
+  const int bodies = int(state.rods.size() + state.beads.size());
+  for (int b = 0; b < bodies; ++b)
+    fastest = std::max(fastest, horizontal_speed_bound(state, s, b));
+  return fastest;
+}
+
 } // namespace
+
+double horizontal_speed_bound(const State& state, const Spheres& s, int body) {
+  if (std::size_t(body) < state.rods.size()) {
+    const Vec3& v = state.rods.velocity[body];
+    return std::hypot(v.x(), v.y()) + state.rods.angular_velocity[body].norm() * s.rod_reach;
+  }
+  const Vec3& v = state.beads.velocity[std::size_t(body) - state.rods.size()];
+  return std::hypot(v.x(), v.y());
+}
 
 void init_neighbour_list(const Model& model, NeighbourList& list) {
   list.skin = model.neighbour_skin;
   list.box = model.box_length;
   list.periodic = model.periodic();
   list.built = false;
-  list.wheel.assign(kWheelSlots, {});
-  list.typical_move = std::max(3 * model.amplitude * model.omega(), 1.0) * model.dt;
 }
 
-bool refresh_neighbour_list(Spheres& s, NeighbourList& list) {
-  if (list.built && s.max_anchor_move <= 0.5 * list.skin)
+bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& s,
+                            NeighbourList& list, std::int64_t now) {
+  list.drift += list.horizontal_speed * model.dt * kBoundMargin;
+  if (list.built && !list.stale && list.drift <= 0.5 * list.skin)
     return false;
   double r_max = 0;
-  for (const SphereCentre& c : s.centre)
-    r_max = std::max(r_max, c.radius);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    r_max = std::max(r_max, s.radius(i));
   const Grid grid = make_grid(s, list, 2 * r_max + list.skin);
   bin_spheres(s, grid, list);
   collect_pairs(s, grid, list);
-  s.anchor = s.centre;
-  s.max_anchor_move = 0;
-  s.anchor_bound = 0;
-  s.anchor_check = 0.5 * list.skin;
+  index_pairs_by_sphere(s, list);
+  list.horizontal_speed = fastest_horizontal_speed(state, s);
+  list.check_anchor.clear();
+  for (std::size_t i = 0; model.check_schedule && i < s.size(); ++i)
+    list.check_anchor.insert(list.check_anchor.end(), s.centre(i), s.centre(i) + 2);
+  list.drift = 0;
+  list.pair_schedule.reset(list.pairs.size(), now);
+  list.wall_schedule.reset(s.size(), now);
+  ++list.full_passes;
   list.built = true;
-  list.step = 0; // the next pair pass tests every pair and schedules them afresh
+  list.stale = false;
   return true;
+}
+
+void touch_body(const State& state, const Spheres& s, NeighbourList& list, int body,
+                std::int64_t next) {
+  std::size_t first, last;
+  if (std::size_t(body) < state.rods.size()) {
+    first = std::size_t(body) * s.per_rod;
+    last = first + s.per_rod;
+  } else {
+    first = s.rod_spheres + std::size_t(body) - state.rods.size();
+    last = first + 1;
+  }
+  for (std::size_t i = first; i < last; ++i) {
+    for (int k = list.pair_start[i]; k < list.pair_start[i + 1]; ++k)
+      list.pair_schedule.bring_forward(list.pair_index[k], next);
+    list.wall_schedule.bring_forward(std::int32_t(i), next);
+  }
+  list.horizontal_speed =
+      std::max(list.horizontal_speed, horizontal_speed_bound(state, s, body) * kBoundMargin);
 }
 
 } // namespace rodbead

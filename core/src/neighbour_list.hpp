@@ -1,21 +1,34 @@
 #pragma once
 // Broad phase in two layers.
 //
-// 1. A Verlet list of sphere pairs (of different bodies) within r_i + r_j + skin, built from a
-//    cell list over the periodic box and rebuilt only when some sphere has moved more than half
-//    the skin since the last build. Each pair stores the periodic shift (a multiple of the box
-//    side) to add to its second sphere, fixed at build time, so the distance test needs no
-//    minimum-image arithmetic.
-// 2. A schedule of those pairs (a timing wheel). In this vibrated monolayer few pairs touch in
-//    any step, so testing every pair every step wastes most of the step. If no sphere moves more
-//    than D per step, a pair with surface gap g cannot touch for floor(g / 2D) steps, so it is
-//    tested again only then. D is set from the measured moves, with margin; a step in which some
-//    sphere moves more than D tests every pair and reschedules them with a new D. A pair is
-//    therefore tested in every step in which it could overlap, and the set of contacts found is
-//    exactly that of testing every pair every step: results do not depend on the schedule.
+// 1. A Verlet list of sphere pairs (of different bodies) whose horizontal centre distance is
+//    within r_i + r_j + skin, built from a cell list over the periodic box. The test is
+//    horizontal because every sphere stays between the plates: a pair farther apart in the
+//    plane than r_i + r_j cannot touch, whatever the heights. Each pair stores the periodic shift
+//    (a multiple of the box side) to add to its second sphere, fixed at build time, so the
+//    distance test needs no minimum-image arithmetic, and its reach r_i + r_j.
+//    The list stays valid while no sphere has moved more than half the skin in the plane since
+//    the build. That is not measured sphere by sphere every step (an O(N) pass): `drift` bounds
+//    it, growing each step by the largest horizontal speed any sphere can have (bodies' speeds
+//    plus rods' swings, taken at the build and raised whenever a contact changes a velocity)
+//    times dt, plus the largest move of the overlap projection. The list is rebuilt when the
+//    bound passes half the skin.
+// 2. Schedules (neighbour_schedule.hpp): in this vibrated monolayer few pairs touch in any step,
+//    so each pair is tested again only when it could touch. Between two contacts of its bodies,
+//    the relative velocity of two free bodies is constant (gravity moves both alike), so a pair
+//    with surface gap g whose bodies separate at relative speed at most
+//        c = |v_a - v_b| + swing_a + swing_b
+//    cannot touch for floor(g / (c dt)) steps. A body whose velocity or position a contact
+//    changes has all its pairs brought forward to the next step. Sphere-wall tests (base, lid,
+//    lateral wall) are scheduled the same way with the sphere's speed bound, gravity's gain over
+//    the schedule's horizon and the plate's peak speed. A pair or wall is therefore tested in
+//    every step in which it could overlap, and the set of contacts found is exactly that of
+//    testing everything every step: results do not depend on the schedule (check_schedule in
+//    Model verifies it, and a test reads the count of misses).
 #include <cstdint>
 #include <vector>
 
+#include "neighbour_schedule.hpp"
 #include "spheres.hpp"
 
 namespace rodbead {
@@ -23,6 +36,7 @@ namespace rodbead {
 struct SpherePair {
   std::int32_t first, second; // first < second
   double shift_x, shift_y;    // added to the second sphere's centre
+  double reach;               // r_first + r_second
 };
 
 struct NeighbourList {
@@ -30,45 +44,36 @@ struct NeighbourList {
   double box = 0;
   bool periodic = true;
   std::vector<SpherePair> pairs;
+  std::vector<std::int32_t> pair_start, pair_index; // sphere -> its pairs (CSR)
   // Cell list scratch (kept between builds to avoid reallocation).
   std::vector<std::int32_t> cell_start, cell_items, sphere_cell, cell_fill;
   bool built = false;
+  bool stale = false; // the State was changed from outside: rebuild before the next step
 
-  // The pair schedule: wheel[(step) % wheel.size()] holds the pairs due at that step.
-  std::vector<std::vector<std::int32_t>> wheel;
-  std::vector<std::int32_t> due;       // scratch: the pairs being tested this step
-  std::int64_t step = 0;               // steps since the build
-  double move_bound = 0;               // D: the largest per-step move the schedule assumes (mm)
-  double inverse_closing_per_step = 0; // 1 / 2D
-  double typical_move = 0;             // floor of D (mm per step)
-  std::uint64_t full_passes = 0;       // steps in which every pair was tested
+  double horizontal_speed = 0; // bound on any sphere's horizontal speed since the build (mm/s)
+  double drift = 0;            // bound on any sphere's horizontal move since the build (mm)
+
+  std::vector<double> check_anchor; // with Model::check_schedule: (x, y) of each sphere at build
+
+  TimingWheel pair_schedule; // items: pair indices
+  TimingWheel wall_schedule; // items: sphere indices
+  std::uint64_t full_passes = 0;
 
   std::size_t size() const { return pairs.size(); }
 };
 
 void init_neighbour_list(const Model& model, NeighbourList& list);
-// Rebuilds the Verlet list if some sphere moved more than half the skin since the last build
-// (the spheres' anchor is then reset). Returns true when it did.
-bool refresh_neighbour_list(Spheres& spheres, NeighbourList& list);
+// Adds this step's flight to the drift bound and rebuilds the Verlet list when the bound passes
+// half the skin (or when stale); a rebuild schedules every pair and wall test for step `now`.
+// Returns true when it rebuilt.
+bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& spheres,
+                            NeighbourList& list, std::int64_t now);
+// A contact changed body `body`'s velocity or pose at this step: its pairs and wall tests are due
+// at step `next`, and the horizontal speed bound takes its new velocity.
+void touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
+                std::int64_t next);
 
-// Surface gap of a pair (negative when overlapping), and its centre-to-centre vector first-second.
-inline double pair_gap(const Spheres& s, const SpherePair& p, double& dx, double& dy, double& dz,
-                       double& d2) {
-  const SphereCentre& a = s.centre[p.first];
-  const SphereCentre& b = s.centre[p.second];
-  dx = a.x - (b.x + p.shift_x);
-  dy = a.y - (b.y + p.shift_y);
-  dz = a.z - b.z;
-  d2 = dx * dx + dy * dy + dz * dz;
-  const double reach = a.radius + b.radius;
-  return d2 >= reach * reach ? std::sqrt(d2) - reach : -1.0; // exact value only when apart
-}
-
-// Calls touching(pair) for every pair that overlaps now, testing only the pairs the schedule
-// says could; returns the number of pair tests made.
-template <class F>
-std::uint64_t for_touching_pairs(const Spheres& s, NeighbourList& list, F touching);
+// Horizontal speed bound of one body: its horizontal speed, plus its largest swing for a rod.
+double horizontal_speed_bound(const State& state, const Spheres& spheres, int body);
 
 } // namespace rodbead
-
-#include "neighbour_schedule.hpp"

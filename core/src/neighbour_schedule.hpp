@@ -1,58 +1,66 @@
 #pragma once
-// The pair schedule of the neighbour list (see neighbour_list.hpp): template code of the hot loop.
-#include <algorithm>
-#include <cmath>
+// A timing wheel: items (pair or sphere indices) filed under the step at which they are due.
+// An item can be filed more than once (when it is brought forward); only the entry whose step
+// matches the item's current due step counts, so every item is handled at most once per step.
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace rodbead {
 
-namespace detail {
+class TimingWheel {
+public:
+  static constexpr std::int64_t kSlots = 256;          // a power of two
+  static constexpr std::int64_t kHorizon = kSlots - 1; // longest wait, in steps
 
-inline std::size_t wheel_slot(const NeighbourList& list, std::int64_t step) {
-  return std::size_t(step) & (list.wheel.size() - 1); // the slot count is a power of two
-}
-
-// Steps until a pair with surface gap `gap` could touch, given per-step moves of at most D.
-inline std::int64_t steps_until_possible_contact(const NeighbourList& list, double gap) {
-  const double steps = gap * list.inverse_closing_per_step;
-  const double horizon = double(list.wheel.size() - 1);
-  return std::max<std::int64_t>(1, std::int64_t(std::min(steps, horizon)));
-}
-
-} // namespace detail
-
-template <class F>
-std::uint64_t for_touching_pairs(const Spheres& s, NeighbourList& list, F touching) {
-  const bool reschedule_all = s.max_step_move > list.move_bound || list.step == 0;
-  list.due.clear();
-  if (reschedule_all) {
-    // Margin: four times the fastest move now, and no less than the typical fastest move of
-    // this system (list.typical_move: three times the plate's peak speed, per step), so that
-    // ordinary fluctuations of the fastest sphere do not force a full pass.
-    list.move_bound = std::max(4 * s.max_step_move, list.typical_move);
-    ++list.full_passes;
-    list.inverse_closing_per_step = 1 / (2 * list.move_bound);
-    for (auto& slot : list.wheel)
+  // Every one of `items` due at step `now`.
+  void reset(std::size_t items, std::int64_t now) {
+    slots_.resize(kSlots);
+    for (auto& slot : slots_)
       slot.clear();
-    list.due.resize(list.pairs.size());
-    for (std::size_t p = 0; p < list.pairs.size(); ++p)
-      list.due[p] = std::int32_t(p);
-  } else {
-    std::swap(list.due, list.wheel[detail::wheel_slot(list, list.step)]);
+    due_step_.assign(items, now);
+    auto& slot = slots_[std::size_t(now & (kSlots - 1))];
+    slot.resize(items);
+    for (std::size_t i = 0; i < items; ++i)
+      slot[i] = std::int32_t(i);
   }
-  for (const std::int32_t p : list.due) {
-    const SpherePair& pair = list.pairs[p];
-    double dx, dy, dz, d2;
-    const double gap = pair_gap(s, pair, dx, dy, dz, d2);
-    if (gap < 0)
-      touching(pair, dx, dy, dz, d2);
-    const std::int64_t wait = gap < 0 ? 1 : detail::steps_until_possible_contact(list, gap);
-    list.wheel[detail::wheel_slot(list, list.step + wait)].push_back(p);
+  // Files `item` under step `step` if that is earlier than its current due step.
+  void bring_forward(std::int32_t item, std::int64_t step) {
+    if (due_step_[std::size_t(item)] > step)
+      file(item, step);
   }
-  const std::uint64_t tests = list.due.size();
-  if (!reschedule_all)
-    list.due.clear();
-  ++list.step;
-  return tests;
+  // Calls wait(item) for every item due at `now`; wait returns the steps until the item's next
+  // test (clamped to [1, kHorizon]). Returns the number of items handled.
+  template <class F> std::uint64_t for_due(std::int64_t now, F wait) {
+    std::swap(scratch_, slots_[std::size_t(now & (kSlots - 1))]);
+    std::uint64_t handled = 0;
+    for (const std::int32_t item : scratch_) {
+      if (due_step_[std::size_t(item)] != now)
+        continue; // a stale entry: the item was brought forward or already handled
+      ++handled;
+      std::int64_t steps = wait(item);
+      steps = steps < 1 ? 1 : steps > kHorizon ? kHorizon : steps;
+      file(item, now + steps);
+    }
+    scratch_.clear();
+    return handled;
+  }
+  std::int64_t due_step(std::int32_t item) const { return due_step_[std::size_t(item)]; }
+
+private:
+  void file(std::int32_t item, std::int64_t step) {
+    due_step_[std::size_t(item)] = step;
+    slots_[std::size_t(step & (kSlots - 1))].push_back(item);
+  }
+  std::vector<std::vector<std::int32_t>> slots_;
+  std::vector<std::int64_t> due_step_;
+  std::vector<std::int32_t> scratch_;
+};
+
+// Steps until a gap can close at `closing` mm per step (a double, so huge gaps do not overflow).
+inline std::int64_t steps_to_close(double gap, double closing) {
+  const double steps = gap / closing;
+  return steps >= double(TimingWheel::kHorizon) ? TimingWheel::kHorizon : std::int64_t(steps);
 }
 
 } // namespace rodbead

@@ -146,10 +146,14 @@ Push contact_push(const Model& m, const State& s, const Contact& c, double base_
 
 // One Jacobi sweep: every correction from the same configuration, each body moved by the mean of
 // its own. Returns false if nothing overlapped.
-bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts, double base_z,
-                  double lid_z, ProjectionWorkspace& ws) {
+bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
+                  const std::vector<char>& isolated, double base_z, double lid_z,
+                  ProjectionWorkspace& ws) {
   bool moved = false;
-  for (const Contact& c : contacts) {
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    if (isolated[i])
+      continue;
+    const Contact& c = contacts[i];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
@@ -164,11 +168,15 @@ bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts
 
 // One Gauss-Seidel sweep in the given direction. Returns false if nothing overlapped.
 bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
-                        double base_z, double lid_z, bool forward) {
+                        const std::vector<char>& isolated, double base_z, double lid_z,
+                        bool forward) {
   bool moved = false;
   const std::size_t n = contacts.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const Contact& c = contacts[forward ? i : n - 1 - i];
+    const std::size_t k = forward ? i : n - 1 - i;
+    if (isolated[k])
+      continue;
+    const Contact& c = contacts[k];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
@@ -183,14 +191,27 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
 } // namespace
 
 double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
-                        double base_z, double lid_z, int sweeps, ProjectionWorkspace& ws) {
+                        const std::vector<char>& isolated, double base_z, double lid_z, int sweeps,
+                        ProjectionWorkspace& ws) {
+  // An isolated sphere contact shares no body with any other: one move removes it exactly (and
+  // a sphere's move has no rotational part).
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    if (!isolated[i])
+      continue;
+    const Push p = contact_push(m, s, contacts[i], base_z, lid_z);
+    if (!p.needed)
+      continue;
+    body_position(m, s, contacts[i].body_a) += p.push / m.bead_mass;
+    if (contacts[i].body_b >= 0)
+      body_position(m, s, contacts[i].body_b) -= p.push / m.bead_mass;
+  }
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
-  bool moved = true;
+  bool moved = std::find(isolated.begin(), isolated.end(), 0) != isolated.end();
   int sweep = 0;
   for (; sweep < sweeps / 2 && moved; ++sweep)
-    moved = jacobi_sweep(m, s, contacts, base_z, lid_z, ws);
+    moved = jacobi_sweep(m, s, contacts, isolated, base_z, lid_z, ws);
   for (; sweep < sweeps && moved; ++sweep)
-    moved = gauss_seidel_sweep(m, s, contacts, base_z, lid_z, sweep % 2 == 0);
+    moved = gauss_seidel_sweep(m, s, contacts, isolated, base_z, lid_z, sweep % 2 == 0);
   for (int body : ws.bodies)
     ws.local_index[body] = -1;
   ws.bodies.clear();

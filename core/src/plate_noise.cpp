@@ -9,8 +9,7 @@
 namespace rodbead {
 
 std::uint64_t apply_plate_noise(const Model& m, State& s, const std::vector<Contact>& contacts,
-                                const std::vector<ContactConstraint>& constraints,
-                                NoiseScratch& scratch) {
+                                const std::vector<double>& approach_speed, NoiseScratch& scratch) {
   if (m.noise_eps == 0 || m.rod_count == 0)
     return 0;
   std::uint64_t draws = 0;
@@ -20,7 +19,7 @@ std::uint64_t apply_plate_noise(const Model& m, State& s, const std::vector<Cont
   kicked.clear();
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];
-    const double approach = constraints[i].approach_speed;
+    const double approach = approach_speed[i];
     const bool plate = c.kind == ContactKind::base || c.kind == ContactKind::lid;
     if (!plate || !is_rod(m, c.body_a) || approach <= m.restitution_threshold)
       continue;

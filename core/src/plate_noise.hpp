@@ -19,11 +19,10 @@ struct NoiseScratch {
   std::vector<int> kicked;       // rods with an impact this step, in contact order
 };
 
-// `constraints` are the solver's view of `contacts` (same order), holding each contact's approach
-// speed before the solve. Returns the number of random draws.
+// `approach_speed` holds each contact's normal approach speed before the solve (same order as
+// `contacts`; SolverWorkspace::approach_speed). Returns the number of random draws.
 std::uint64_t apply_plate_noise(const Model& model, State& state,
                                 const std::vector<Contact>& contacts,
-                                const std::vector<ContactConstraint>& constraints,
-                                NoiseScratch& scratch);
+                                const std::vector<double>& approach_speed, NoiseScratch& scratch);
 
 } // namespace rodbead

@@ -57,7 +57,7 @@ RunSummary run_simulation(const Model& m, const RunOptions& options) {
   const std::int64_t first_step = sim.state().step;
   if (!options.resume) { // frame 0: the initial condition
     writer->append(sim.state());
-    sim.state().diagnostics.reset();
+    sim.reset_diagnostics();
     frames = 1;
   }
   RunSummary summary;
@@ -68,7 +68,7 @@ RunSummary run_simulation(const Model& m, const RunOptions& options) {
       sim.step();
     sim.check_health();
     writer->append(sim.state());
-    sim.state().diagnostics.reset();
+    sim.reset_diagnostics();
     ++frames;
     progress.update(sim.state(), first_step);
     const bool stopping = options.stop_after >= 0 && frames >= options.stop_after;

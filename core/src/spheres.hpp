@@ -1,10 +1,15 @@
 #pragma once
-// The constituent spheres of every body, rebuilt from the bodies at each step: rods' spheres
+// The constituent spheres of every body, as the broad and narrow phases see them: rods' spheres
 // first (rod r owns spheres r*K .. r*K+K-1, K spheres per rod), then one sphere per bead.
-// Centre and radius share one 32-byte record, so a pair test touches two cache lines.
-// Positions are unwrapped (periodic images are handled by the neighbour list's shifts), so a
-// sphere's coordinates are continuous in time. The update also measures how far spheres moved,
-// which drives the neighbour list's rebuilds and its pair schedule.
+// Rods' sphere centres are rebuilt from the rod poses at each step into 32-byte records (centre
+// and radius share a cache line); a bead's sphere is the bead itself, read in place from the
+// State, so the spheres stage does no work per bead. Positions are unwrapped (periodic images are
+// handled by the neighbour list's shifts), so a sphere's coordinates are continuous in time.
+//
+// Besides positions, the schedules of the narrow phase need a bound on how fast each sphere can
+// move while its body flies freely: the body's velocity plus, for a rod's sphere, its `swing`
+// |omega| |s_k| (s_k its offset along the axis). |omega| is constant in torque-free flight of a
+// symmetric top, so the bound holds until the body's next contact.
 #include <cstdint>
 #include <vector>
 
@@ -18,23 +23,43 @@ struct alignas(32) SphereCentre {
 };
 
 struct Spheres {
-  std::size_t rod_spheres = 0;      // Nr * K
-  std::size_t per_rod = 0;          // K
-  std::vector<SphereCentre> centre; // mm, unwrapped
-  std::vector<std::int32_t> body;   // rods 0..Nr-1, beads Nr..
-  // Set by update_spheres: the largest move of any sphere in the last step, and since `anchor`.
-  double max_step_move = 0, max_anchor_move = 0;
-  std::vector<SphereCentre> anchor; // centres at the last neighbour-list build
-  double anchor_bound = 0;          // upper bound on every sphere's distance from its anchor
-  double anchor_check = 0; // measure exactly once anchor_bound exceeds this (half the skin)
+  std::size_t rod_spheres = 0;          // Nr * K
+  std::size_t per_rod = 0;              // K
+  std::size_t count = 0;                // Nr * K + Nb
+  std::size_t rod_count = 0;            // Nr
+  std::vector<SphereCentre> rod_centre; // rods' spheres (mm, unwrapped)
+  std::vector<double> rod_swing;        // |omega| |s_k| of each rod sphere (mm/s)
+  std::vector<double> rod_offset;       // |s_k| of each of the K spheres (mm)
+  double rod_reach = 0;                 // the largest |s_k| (mm)
+  const Vec3* bead_position = nullptr;  // the State's bead positions (set by update_spheres)
+  const Vec3* bead_velocity = nullptr;
+  const Vec3* rod_velocity = nullptr;
+  double bead_radius = 0;
 
-  std::size_t size() const { return centre.size(); }
-  bool is_rod_sphere(std::size_t s) const { return s < rod_spheres; }
+  std::size_t size() const { return count; }
+  bool is_rod_sphere(std::size_t i) const { return i < rod_spheres; }
+  // Global id of the sphere's body: rods 0..Nr-1, then beads.
+  std::int32_t body(std::size_t i) const {
+    return std::int32_t(is_rod_sphere(i) ? i / per_rod : i - rod_spheres + rod_count);
+  }
+  // Centre (x, y, z) of sphere i, contiguous in memory.
+  const double* centre(std::size_t i) const {
+    return is_rod_sphere(i) ? &rod_centre[i].x : bead_position[i - rod_spheres].data();
+  }
+  double radius(std::size_t i) const {
+    return is_rod_sphere(i) ? rod_centre[i].radius : bead_radius;
+  }
+  // Velocity of the sphere's body and the sphere's swing (zero for a bead).
+  const Vec3& body_velocity(std::size_t i) const {
+    return is_rod_sphere(i) ? rod_velocity[i / per_rod] : bead_velocity[i - rod_spheres];
+  }
+  double swing(std::size_t i) const { return is_rod_sphere(i) ? rod_swing[i] : 0.0; }
 };
 
 // Sizes the arrays once (radii and owners never change).
 void init_spheres(const Model& model, Spheres& spheres);
-// Recomputes every sphere centre from the bodies and measures the moves (no allocation).
+// Recomputes the rods' sphere centres and swings from the bodies and points the bead views at
+// the State's arrays (no allocation, no per-bead work).
 void update_spheres(const Model& model, const State& state, Spheres& spheres);
 
 } // namespace rodbead

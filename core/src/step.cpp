@@ -1,18 +1,20 @@
 // The step, as a named list of stages (Box2D's solver stages):
 //   1. free flight      ballistic motion and torque-free rotation over dt
 //   2. plates           base and lid move to t + dt
-//   3. spheres          constituent sphere centres from the body poses
-//   4. neighbours       Verlet list refreshed when something moved more than half the skin
-//   5. narrow phase     every overlapping sphere pair, sphere-plate and sphere-wall contact
+//   3. spheres          rods' sphere centres from the rod poses (beads are their own sphere)
+//   4. neighbours       Verlet list rebuilt when some sphere could have moved half the skin
+//   5. narrow phase     the pairs and walls whose schedules say they could touch are tested
 //   6. solve            impulses: compression, restitution, energy guard (contact_solver.cpp)
 //   7. noise            rotational kicks at rod-plate impacts (plate_noise.cpp)
 //   8. projection       residual overlap removed without touching velocities
+//   9. reschedule       bodies that took part in a contact have their tests brought forward
 // A stage that the scene does not need costs nothing: no beads, no bead loops; no lid, no lid
 // pass; eps = 0, no random numbers; no lateral wall, no wall pass.
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
+#include "bodies.hpp"
 #include "contact_solver.hpp"
 #include "contacts.hpp"
 #include "free_flight.hpp"
@@ -27,9 +29,17 @@ struct Workspace {
   Spheres spheres;
   NeighbourList neighbours;
   std::vector<Contact> contacts;
+  ContactScratch contact_scratch;
   SolverWorkspace solver;
   ProjectionWorkspace projection;
   NoiseScratch noise;
+  // The bodies of this step's contacts, once each, with their poses before the projection.
+  struct TouchedBody {
+    int body;
+    Vec3 position, axis;
+  };
+  std::vector<TouchedBody> touched;
+  std::vector<char> is_touched; // per global body id
 };
 
 namespace {
@@ -49,6 +59,7 @@ private:
 void init_workspace(const Model& m, Workspace& ws) {
   init_spheres(m, ws.spheres);
   init_neighbour_list(m, ws.neighbours);
+  ws.is_touched.assign(m.rod_count + m.bead_count, 0);
 }
 
 // Stage 1: free flight of the species the scene has.
@@ -66,17 +77,53 @@ void fly(const Model& m, State& s) {
 // Stage 5: the narrow phase, with its work counted.
 void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z) {
   ContactCounts counts;
-  find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, ws.contacts, counts);
+  find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, s.step, ws.contacts,
+                ws.contact_scratch, counts);
   s.work.pair_checks += counts.pair_checks;
   s.work.plate_checks += counts.plate_checks;
   s.work.lid_checks += counts.lid_checks;
   s.work.boundary_checks += counts.boundary_checks;
+  s.work.schedule_misses += counts.schedule_misses;
   s.work.full_pair_passes = ws.neighbours.full_passes;
+}
+
+// The bodies of this step's contacts, with their poses before any impulse or projection.
+void collect_touched(const Model& m, const State& s, Workspace& ws) {
+  ws.touched.clear();
+  auto add = [&](int body) {
+    if (body < 0 || ws.is_touched[body])
+      return;
+    ws.is_touched[body] = 1;
+    const bool rod = std::size_t(body) < m.rod_count;
+    ws.touched.push_back(
+        {body, body_position(m, s, body), rod ? s.rods.axis[body] : Vec3(Vec3::Zero())});
+  };
+  for (const Contact& c : ws.contacts) {
+    add(c.body_a);
+    add(c.body_b);
+  }
+}
+
+// Stage 9: the touched bodies' velocities and poses changed, so their pair and wall tests are
+// brought forward to the next step and the drift bound takes the projection's moves.
+void reschedule(const Model& m, const State& s, Workspace& ws) {
+  double moved = 0;
+  for (const Workspace::TouchedBody& t : ws.touched) {
+    const Vec3 d = body_position(m, s, t.body) - t.position;
+    double move = std::hypot(d.x(), d.y());
+    if (std::size_t(t.body) < m.rod_count)
+      move += (s.rods.axis[t.body] - t.axis).norm() * ws.spheres.rod_reach;
+    moved = std::max(moved, move);
+    touch_body(s, ws.spheres, ws.neighbours, t.body, s.step + 1);
+    ws.is_touched[t.body] = 0;
+  }
+  ws.neighbours.drift += moved * (1 + 1e-9);
 }
 
 // Stages 6-8: impulses, noise, overlap projection, and their diagnostics.
 void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_z,
              StageTimes& times) {
+  collect_touched(m, s, ws);
   SolveReport report;
   {
     StageTimer t(times.solve);
@@ -84,12 +131,13 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   }
   {
     StageTimer t(times.noise);
-    s.work.noise_draws += apply_plate_noise(m, s, ws.contacts, ws.solver.constraints, ws.noise);
+    s.work.noise_draws += apply_plate_noise(m, s, ws.contacts, ws.solver.approach_speed, ws.noise);
   }
   double overlap;
   {
     StageTimer t(times.projection);
-    overlap = project_overlaps(m, s, ws.contacts, base_z, lid_z, m.position_sweeps, ws.projection);
+    overlap = project_overlaps(m, s, ws.contacts, ws.solver.isolated, base_z, lid_z,
+                               m.position_sweeps, ws.projection);
   }
   Diagnostics& d = s.diagnostics;
   d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
@@ -98,6 +146,8 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   d.contact_steps += ws.contacts.size();
   d.energy_clamps += report.energy_clamps;
   s.work.solver_sweeps += std::uint64_t(report.sweeps);
+  StageTimer t(times.neighbours);
+  reschedule(m, s, ws);
 }
 
 } // namespace
@@ -110,6 +160,11 @@ Simulator::Simulator(Model model, State state)
 }
 
 Simulator::~Simulator() = default;
+
+State& Simulator::mutable_state() {
+  ws_->neighbours.stale = true;
+  return state_;
+}
 Simulator::Simulator(Simulator&&) noexcept = default;
 
 void Simulator::step() {
@@ -129,7 +184,7 @@ void Simulator::step() {
   }
   {
     StageTimer t(times_.neighbours);
-    if (refresh_neighbour_list(ws.spheres, ws.neighbours))
+    if (refresh_neighbour_list(m, s, ws.spheres, ws.neighbours, s.step))
       ++s.work.neighbour_rebuilds;
   }
   {

@@ -24,10 +24,11 @@ std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_
   init_spheres(m, spheres);
   init_neighbour_list(m, list);
   update_spheres(m, s, spheres);
-  refresh_neighbour_list(spheres, list);
+  refresh_neighbour_list(m, s, spheres, list, 0);
   std::vector<Contact> contacts;
+  ContactScratch scratch;
   ContactCounts counts;
-  find_contacts(m, spheres, list, base_z, 1e3, contacts, counts);
+  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, scratch, counts);
   SolverWorkspace ws;
   solve_contacts(m, s, contacts, wall_v, ws);
   return contacts.size();

@@ -37,7 +37,7 @@ double run_checked(Simulator& sim, int steps) {
   for (int i = 0; i < steps; ++i) {
     sim.step();
     worst = std::max(worst, sim.state().diagnostics.max_overlap_over_diameter);
-    sim.state().diagnostics.reset();
+    sim.reset_diagnostics();
   }
   sim.check_health(); // throws NumericalError on NaN, runaway speed or escape from the gap
   return worst;

@@ -19,17 +19,18 @@ using rodbead::testing::model_with;
 namespace {
 
 struct Start {
-  double speed = 0;           // mm/s, time mean of v_xy . n_xy / |n_xy| after the transient
-  std::vector<double> theta;  // unwrapped in-plane heading every `sample` s after the transient
+  double speed = 0;          // mm/s, time mean of v_xy . n_xy / |n_xy| after the transient
+  std::vector<double> theta; // unwrapped in-plane heading every `sample` s after the transient
 };
 
 // One rod in an 18 mm periodic box (L = 4), the paper's plates and materials, random heading.
 Start run_start(double eps, std::uint64_t seed, double transient, double seconds, double sample) {
-  const Model m = model_with({{"rods", {{"count", 1}}}, {"box", {{"L", 4}}}, {"seed", seed},
-                              {"noise", {{"eps", eps}}}});
+  const Model m = model_with(
+      {{"rods", {{"count", 1}}}, {"box", {{"L", 4}}}, {"seed", seed}, {"noise", {{"eps", eps}}}});
   Simulator sim(m);
   const auto steps = [&](double t) { return std::int64_t(std::llround(t / m.dt)); };
-  for (std::int64_t i = 0, n = steps(transient); i < n; ++i) sim.step();
+  for (std::int64_t i = 0, n = steps(transient); i < n; ++i)
+    sim.step();
   const std::int64_t total = steps(seconds), every = steps(sample);
   Start out;
   double last = std::atan2(sim.state().rods.axis[0].y(), sim.state().rods.axis[0].x()), theta = 0;
@@ -53,14 +54,16 @@ Start run_start(double eps, std::uint64_t seed, double transient, double seconds
 
 double mean(const std::vector<double>& v) {
   double s = 0;
-  for (double x : v) s += x / double(v.size());
+  for (double x : v)
+    s += x / double(v.size());
   return s;
 }
 
 double standard_error(const std::vector<double>& v) {
   const double m = mean(v);
   double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
+  for (double x : v)
+    s += (x - m) * (x - m);
   return std::sqrt(s / double(v.size() - 1) / double(v.size()));
 }
 
@@ -71,7 +74,8 @@ std::vector<double> pooled_c(const std::vector<std::vector<double>>& c, std::siz
   const double w = 1.0 / double(skip < c.size() ? c.size() - 1 : c.size());
   for (std::size_t i = 0; i < c.size(); ++i)
     if (i != skip)
-      for (std::size_t k = 0; k < out.size(); ++k) out[k] += w * c[i][k];
+      for (std::size_t k = 0; k < out.size(); ++k)
+        out[k] += w * c[i][k];
   return out;
 }
 
@@ -100,21 +104,24 @@ Tau measure_tau(double eps, int starts, double seconds) {
     std::vector<double> ck(lags + 1, 0);
     for (std::size_t k = 0; k <= lags; ++k) {
       const std::size_t lag = k * stride, n = run.theta.size() - lag;
-      for (std::size_t i = 0; i < n; ++i) ck[k] += std::cos(run.theta[i + lag] - run.theta[i]) / double(n);
+      for (std::size_t i = 0; i < n; ++i)
+        ck[k] += std::cos(run.theta[i + lag] - run.theta[i]) / double(n);
     }
     c.push_back(ck);
   }
   const double lag_step = double(stride) * sample;
   const double tau = fit_tau(pooled_c(c, c.size()), lag_step);
   std::vector<double> jack;
-  for (std::size_t i = 0; i < c.size(); ++i) jack.push_back(fit_tau(pooled_c(c, i), lag_step));
+  for (std::size_t i = 0; i < c.size(); ++i)
+    jack.push_back(fit_tau(pooled_c(c, i), lag_step));
   const double jm = mean(jack);
   double var = 0;
-  for (double x : jack) var += (x - jm) * (x - jm);
+  for (double x : jack)
+    var += (x - jm) * (x - jm);
   return {tau, std::sqrt(var * double(c.size() - 1) / double(c.size()))};
 }
 
-}  // namespace
+} // namespace
 
 TEST(LongSingleRod, MovesHeadFirstAtManyStandardErrors) {
   // Sixteen independent starts (random heading, at rest), 3 s each after a 0.2 s transient, the
@@ -128,9 +135,10 @@ TEST(LongSingleRod, MovesHeadFirstAtManyStandardErrors) {
   }
   const double m = mean(speeds), se = standard_error(speeds);
   std::printf("single rod, 16 starts x 3 s: mean speed along the axis %.4f +- %.1e mm/s, "
-              "%d of 16 head first\n", m, se, head_first);
-  EXPECT_GT(m, 5 * se);   // head first at five standard errors
-  EXPECT_GT(m, 1.0);      // a real speed (mm/s), not a creep
+              "%d of 16 head first\n",
+              m, se, head_first);
+  EXPECT_GT(m, 5 * se); // head first at five standard errors
+  EXPECT_GT(m, 1.0);    // a real speed (mm/s), not a creep
   EXPECT_GE(head_first, 12);
 }
 
@@ -160,7 +168,8 @@ TEST(LongSingleRod, HeadingDecorrelatesAsEpsToTheMinusTwo) {
   double chi2 = 0;
   const double a = (sy - b * sx) / sw;
   for (std::size_t i = 0; i < eps.size(); ++i) {
-    const double r = (std::log(taus[i].tau) - a - b * std::log(eps[i])) * taus[i].tau / taus[i].error;
+    const double r =
+        (std::log(taus[i].tau) - a - b * std::log(eps[i])) * taus[i].tau / taus[i].error;
     chi2 += r * r;
   }
   // Error of b, scaled up by the reduced chi^2 when the points scatter more than their errors.

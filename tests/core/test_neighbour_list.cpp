@@ -22,13 +22,13 @@ std::set<std::pair<int, int>> brute_force_overlaps(const Model& m, const Spheres
   const double box = m.box_length;
   for (std::size_t i = 0; i < s.size(); ++i)
     for (std::size_t j = i + 1; j < s.size(); ++j) {
-      if (s.body[i] == s.body[j])
+      if (s.body(i) == s.body(j))
         continue;
-      const SphereCentre &a = s.centre[i], &b = s.centre[j];
-      double dx = a.x - b.x, dy = a.y - b.y;
+      const double *a = s.centre(i), *b = s.centre(j);
+      double dx = a[0] - b[0], dy = a[1] - b[1];
       dx -= box * std::round(dx / box);
       dy -= box * std::round(dy / box);
-      const double dz = a.z - b.z, reach = a.radius + b.radius;
+      const double dz = a[2] - b[2], reach = s.radius(i) + s.radius(j);
       if (dx * dx + dy * dy + dz * dz < reach * reach)
         found.insert({int(i), int(j)});
     }
@@ -39,8 +39,8 @@ std::set<std::pair<int, int>> brute_force_overlaps(const Model& m, const Spheres
 
 TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
   // Rods and beads scattered at random (overlapping freely), some far outside the primary box
-  // (unwrapped coordinates), then moved by less than half the skin: the list built before the
-  // move must still hold every pair that overlaps after it.
+  // (unwrapped coordinates), then moved by less than half the skin in the plane and anywhere in
+  // height: the list built before the move must still hold every pair that overlaps after it.
   const Model m =
       model_with({{"box", {{"L", 8}}}, {"rods", {{"count", 60}}}, {"beads", {{"count", 400}}}});
   State s = rodbead::testing::empty_state(m);
@@ -61,20 +61,54 @@ TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
   init_spheres(m, spheres);
   init_neighbour_list(m, list);
   update_spheres(m, s, spheres);
-  ASSERT_TRUE(refresh_neighbour_list(spheres, list));
+  ASSERT_TRUE(refresh_neighbour_list(m, s, spheres, list, 0));
   for (auto& p : s.beads.position)
-    p += 0.45 * m.neighbour_skin * Vec3(u(rng) - 0.5, u(rng) - 0.5, 0).normalized();
+    p += 0.45 * m.neighbour_skin * Vec3(u(rng) - 0.5, u(rng) - 0.5, 0).normalized() +
+         Vec3(0, 0, 0.4 * (u(rng) - 0.5));
   update_spheres(m, s, spheres);
-  ASSERT_FALSE(refresh_neighbour_list(spheres, list)); // moved less than half the skin
+  ASSERT_FALSE(refresh_neighbour_list(m, s, spheres, list, 0)); // every body is at rest
   std::vector<Contact> contacts;
+  ContactScratch scratch;
   ContactCounts counts;
-  find_contacts(m, spheres, list, -1e3, 1e3, contacts, counts);
+  find_contacts(m, spheres, list, -1e3, 1e3, 0, contacts, scratch, counts);
   std::set<std::pair<int, int>> from_list;
   for (const auto& c : contacts)
     from_list.insert({c.sphere_a, c.sphere_b});
   const auto expected = brute_force_overlaps(m, spheres);
   EXPECT_GT(expected.size(), 100u);
   EXPECT_EQ(from_list, expected);
+}
+
+TEST(NeighbourList, SchedulesMissNoContact) {
+  // The narrow phase tests a pair or a wall only when its schedule says it could touch. With
+  // Model::check_schedule every step also tests everything and counts the contacts the schedule
+  // skipped, and the spheres that moved farther in the plane than the list's drift bound: over a
+  // dense stirred mixture with rods, base and lid, and a circular wall, there must be none, while
+  // the schedules skip most tests. (Checked to fail: closing bounds of pairs at 0.2x, plate
+  // bounds with 0.1x the plate speed and gravity terms, the drift growing at 0.3x: 16,000-270,000
+  // misses.)
+  for (const char* boundary : {"none", "circle"}) {
+    Model m = model_with({{"box", {{"L", 4}}},
+                          {"boundary", {{"type", boundary}}},
+                          {"rods", {{"area_fraction", 0.15}}},
+                          {"beads", {{"area_fraction", 0.45}}}});
+    m.check_schedule = true;
+    State s = make_initial_state(m);
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> kick(0, 20);
+    for (auto& v : s.beads.velocity)
+      v = Vec3(kick(rng), kick(rng), kick(rng));
+    for (auto& w : s.rods.angular_velocity)
+      w = Vec3(0, 0, kick(rng));
+    Simulator sim(m, s);
+    for (int i = 0; i < 4000; ++i) // 20 ms: four plate periods
+      sim.step();
+    const WorkCounters& work = sim.state().work;
+    EXPECT_EQ(work.schedule_misses, 0u) << boundary;
+    EXPECT_GT(sim.state().diagnostics.contact_steps, 10000u) << boundary;
+    const double spheres = double(m.rod_count * m.rod.radius.size() + m.bead_count);
+    EXPECT_LT(double(work.plate_checks), 0.5 * spheres * 4000) << boundary;
+  }
 }
 
 TEST(NeighbourList, CollisionAcrossThePeriodicBoundary) {

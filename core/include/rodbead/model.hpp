@@ -58,6 +58,10 @@ struct Model {
   double velocity_tolerance = 0;    // mm/s: a contact approaching slower than this is resolved
   double restitution_threshold = 0; // mm/s: impacts slower than this are perfectly inelastic
   double neighbour_skin = 0;        // mm
+  // Validation only (not a scene key; tests set it): each step also tests every listed pair and
+  // every sphere's walls, and counts in WorkCounters::schedule_misses the contacts that the
+  // narrow phase's schedules skipped (always zero if the schedules are right). O(N) per step.
+  bool check_schedule = false;
 
   std::uint64_t seed = 0;
   nlohmann::json scene; // the full scene with every default filled in (written into outputs)

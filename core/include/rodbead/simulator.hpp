@@ -40,7 +40,10 @@ public:
 
   const Model& model() const { return model_; }
   const State& state() const { return state_; }
-  State& state() { return state_; }
+  // For changing the state from outside (tests, set-up): the broad phase's bounds no longer
+  // hold, so the next step rebuilds the neighbour list and tests every pair and wall.
+  State& mutable_state();
+  void reset_diagnostics() { state_.diagnostics.reset(); }
   const StageTimes& times() const { return times_; }
 
   void step();

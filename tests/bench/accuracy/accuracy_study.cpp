@@ -387,12 +387,12 @@ json run_bed(const Args& a) {
       continue;
     const double v = mean_horizontal_speed(sim.state().beads.velocity);
     (i + 1 <= transient ? transient_series : series).push_back(v);
-    Diagnostics& d = sim.state().diagnostics;
+    const Diagnostics& d = sim.state().diagnostics;
     if (i + 1 > transient) {
       unresolved += d.unresolved_contacts, steps += d.steps, contacts += d.contact_steps;
       overlap = std::max(overlap, d.max_overlap_over_diameter);
     }
-    d.reset();
+    sim.reset_diagnostics();
   }
   sim.check_health();
   // transient profile: mean of each tenth of the transient
@@ -474,12 +474,12 @@ std::vector<json> run_flock(const Args& a) {
       for (std::size_t r = 0; r < s.rods.size(); ++r)
         u += along_axis_speed(s, r) / double(s.rods.size());
       along.push_back(u);
-      Diagnostics& d = sim.state().diagnostics;
+      const Diagnostics& d = sim.state().diagnostics;
       unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
       contacts += d.contact_steps;
       overlap = std::max(overlap, d.max_overlap_over_diameter);
       max_sweeps = std::max(max_sweeps, d.max_solver_sweeps);
-      d.reset();
+      sim.reset_diagnostics();
     }
     sim.check_health();
     const double simulated = double(total) * a.dt;
