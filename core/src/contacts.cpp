@@ -170,6 +170,10 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   const std::uint64_t tested = list.wall_schedule.for_due(
       now, [&](std::int32_t i) { return test_walls(m, s, std::size_t(i), w, scratch); });
   std::sort(scratch.walls.begin(), scratch.walls.end(), contact_order);
+  // A plate penetrated deeper than the rods' tilt bound allows: the drift bound may not hold,
+  // so the list is rebuilt at the next step.
+  for (const Contact& c : scratch.walls)
+    list.stale |= c.gap < -s.tilt_tolerance;
   std::sort(scratch.sides.begin(), scratch.sides.end(), contact_order);
   contacts.insert(contacts.end(), scratch.walls.begin(), scratch.walls.end());
   contacts.insert(contacts.end(), scratch.sides.begin(), scratch.sides.end());

@@ -15,6 +15,12 @@ double wrap(double x, double box) {
   return x - box * std::floor(x / box);
 }
 
+// The multiple of the box side that brings d into [-box/2, box/2] (unwrapped coordinates can be
+// many boxes apart, but neighbours mostly are not).
+double periodic_shift(double d, double box) {
+  return std::abs(d) <= 0.5 * box ? 0.0 : -box * std::round(d / box);
+}
+
 struct Grid {
   int cells_per_side;
   double origin, cell;
@@ -67,8 +73,8 @@ void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell) {
       continue;
     const double* b = s.centre(j);
     double dx = b[0] - a[0], dy = b[1] - a[1];
-    const double sx = list.periodic ? -list.box * std::round(dx / list.box) : 0;
-    const double sy = list.periodic ? -list.box * std::round(dy / list.box) : 0;
+    const double sx = list.periodic ? periodic_shift(dx, list.box) : 0;
+    const double sy = list.periodic ? periodic_shift(dy, list.box) : 0;
     dx += sx;
     dy += sy;
     const double reach = ra + s.radius(j);
@@ -115,20 +121,26 @@ void index_pairs_by_sphere(const Spheres& s, NeighbourList& list) {
   }
 }
 
-double fastest_horizontal_speed(const State& state, const Spheres& s) {
+double fastest_horizontal_speed(const NeighbourList& list, const State& state, const Spheres& s) {
   double fastest = 0;
   const int bodies = int(state.rods.size() + state.beads.size());
   for (int b = 0; b < bodies; ++b)
-    fastest = std::max(fastest, horizontal_speed_bound(state, s, b));
+    fastest = std::max(fastest, horizontal_speed_bound(list, state, s, b));
   return fastest;
 }
 
 } // namespace
 
-double horizontal_speed_bound(const State& state, const Spheres& s, int body) {
+double horizontal_speed_bound(const NeighbourList& list, const State& state, const Spheres& s,
+                              int body) {
   if (std::size_t(body) < state.rods.size()) {
     const Vec3& v = state.rods.velocity[body];
-    return std::hypot(v.x(), v.y()) + state.rods.angular_velocity[body].norm() * s.rod_reach;
+    const Vec3& w = state.rods.angular_velocity[body];
+    const Vec3& a = state.rods.axis[body];
+    const double ip = list.rod_inertia_perp;
+    const Vec3 L = ip * w + (list.rod_inertia_axis - ip) * w.dot(a) * a;
+    const double swing = (std::abs(L.z()) + s.rod_tilt_bound * std::hypot(L.x(), L.y())) / ip;
+    return std::hypot(v.x(), v.y()) + swing * s.rod_reach;
   }
   const Vec3& v = state.beads.velocity[std::size_t(body) - state.rods.size()];
   return std::hypot(v.x(), v.y());
@@ -139,6 +151,8 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
   list.box = model.box_length;
   list.periodic = model.periodic();
   list.built = false;
+  list.rod_inertia_perp = model.rod.inertia_perp;
+  list.rod_inertia_axis = model.rod.inertia_axis;
 }
 
 bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& s,
@@ -153,7 +167,7 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
   bin_spheres(s, grid, list);
   collect_pairs(s, grid, list);
   index_pairs_by_sphere(s, list);
-  list.horizontal_speed = fastest_horizontal_speed(state, s);
+  list.horizontal_speed = fastest_horizontal_speed(list, state, s);
   list.check_anchor.clear();
   for (std::size_t i = 0; model.check_schedule && i < s.size(); ++i)
     list.check_anchor.insert(list.check_anchor.end(), s.centre(i), s.centre(i) + 2);
@@ -182,7 +196,7 @@ void touch_body(const State& state, const Spheres& s, NeighbourList& list, int b
     list.wall_schedule.bring_forward(std::int32_t(i), next);
   }
   list.horizontal_speed =
-      std::max(list.horizontal_speed, horizontal_speed_bound(state, s, body) * kBoundMargin);
+      std::max(list.horizontal_speed, horizontal_speed_bound(list, state, s, body) * kBoundMargin);
 }
 
 } // namespace rodbead

@@ -9,10 +9,14 @@
 //    distance test needs no minimum-image arithmetic, and its reach r_i + r_j.
 //    The list stays valid while no sphere has moved more than half the skin in the plane since
 //    the build. That is not measured sphere by sphere every step (an O(N) pass): `drift` bounds
-//    it, growing each step by the largest horizontal speed any sphere can have (bodies' speeds
-//    plus rods' swings, taken at the build and raised whenever a contact changes a velocity)
-//    times dt, plus the largest move of the overlap projection. The list is rebuilt when the
-//    bound passes half the skin.
+//    it, growing each step by the largest horizontal speed any sphere can have (taken at the
+//    build and raised whenever a contact changes a velocity) times dt, plus the largest move of
+//    the overlap projection. The list is rebuilt when the bound passes half the skin. A rod
+//    sphere's velocity relative to the rod's centre is s_k (L x a) / I_perp, with the angular
+//    momentum L constant in free flight; its horizontal part is at most
+//    s_k (|L_z| + |a_z| |L_xy|) / I_perp, and |a_z| is bounded by the gap (the rod's end spheres
+//    are both between the plates), so the rods' rocking, which moves their ends up and down,
+//    does not count as horizontal speed.
 // 2. Schedules (neighbour_schedule.hpp): in this vibrated monolayer few pairs touch in any step,
 //    so each pair is tested again only when it could touch. Between two contacts of its bodies,
 //    the relative velocity of two free bodies is constant (gravity moves both alike), so a pair
@@ -50,6 +54,7 @@ struct NeighbourList {
   bool built = false;
   bool stale = false; // the State was changed from outside: rebuild before the next step
 
+  double rod_inertia_perp = 0, rod_inertia_axis = 0; // mg mm^2
   double horizontal_speed = 0; // bound on any sphere's horizontal speed since the build (mm/s)
   double drift = 0;            // bound on any sphere's horizontal move since the build (mm)
 
@@ -73,7 +78,9 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
 void touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
                 std::int64_t next);
 
-// Horizontal speed bound of one body: its horizontal speed, plus its largest swing for a rod.
-double horizontal_speed_bound(const State& state, const Spheres& spheres, int body);
+// Horizontal speed bound of one body in free flight: its horizontal speed, plus for a rod its
+// spheres' largest horizontal speed about the centre.
+double horizontal_speed_bound(const NeighbourList& list, const State& state, const Spheres& spheres,
+                              int body);
 
 } // namespace rodbead

@@ -2,6 +2,9 @@
 // A timing wheel: items (pair or sphere indices) filed under the step at which they are due.
 // An item can be filed more than once (when it is brought forward); only the entry whose step
 // matches the item's current due step counts, so every item is handled at most once per step.
+// Items due more than kFine steps ahead are filed under the multiple of kCoarse at or before
+// their step (tested a little early, never late): filing then writes to a few dozen slots
+// whose ends stay in cache, instead of scattering over all of them.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -12,6 +15,7 @@ class TimingWheel {
 public:
   static constexpr std::int64_t kSlots = 256;          // a power of two
   static constexpr std::int64_t kHorizon = kSlots - 1; // longest wait, in steps
+  static constexpr std::int64_t kFine = 16, kCoarse = 8;
 
   // Every one of `items` due at step `now`.
   void reset(std::size_t items, std::int64_t now) {
@@ -40,7 +44,8 @@ public:
       ++handled;
       std::int64_t steps = wait(item);
       steps = steps < 1 ? 1 : steps > kHorizon ? kHorizon : steps;
-      file(item, now + steps);
+      const std::int64_t due = now + steps;
+      file(item, steps < kFine ? due : due & ~(kCoarse - 1));
     }
     scratch_.clear();
     return handled;

@@ -24,6 +24,21 @@ void init_spheres(const Model& model, Spheres& spheres) {
   for (std::size_t r = 0; r < model.rod_count; ++r)
     for (std::size_t k = 0; k < per_rod; ++k)
       spheres.rod_centre[r * per_rod + k].radius = model.rod.radius[k];
+  spheres.body_of.resize(spheres.count);
+  for (std::size_t i = 0; i < spheres.count; ++i)
+    spheres.body_of[i] = std::int32_t(
+        i < spheres.rod_spheres ? i / per_rod : i - spheres.rod_spheres + model.rod_count);
+  // Two spheres k, j of a rod both between the plates (penetrating them by at most the
+  // tolerance) differ in height by at most gap - r_k - r_j + 2 tol, and by |s_k - s_j| |a_z|.
+  spheres.tilt_tolerance = 0.02;
+  spheres.rod_tilt_bound = 1;
+  if (model.lid && per_rod > 1) {
+    const std::size_t head = per_rod - 1;
+    const double span = std::abs(model.rod.offset[head] - model.rod.offset[0]);
+    const double rise =
+        model.gap - model.rod.radius[0] - model.rod.radius[head] + 2 * spheres.tilt_tolerance;
+    spheres.rod_tilt_bound = std::min(1.0, std::max(0.0, rise) / span);
+  }
 }
 
 void update_spheres(const Model& model, const State& state, Spheres& spheres) {

@@ -38,10 +38,12 @@ struct Spheres {
 
   std::size_t size() const { return count; }
   bool is_rod_sphere(std::size_t i) const { return i < rod_spheres; }
-  // Global id of the sphere's body: rods 0..Nr-1, then beads.
-  std::int32_t body(std::size_t i) const {
-    return std::int32_t(is_rod_sphere(i) ? i / per_rod : i - rod_spheres + rod_count);
-  }
+  std::vector<std::int32_t> body_of; // global id of each sphere's body: rods 0..Nr-1, then beads
+  // Bound on a rod's |a_z| while all its spheres are between the plates (1 without a lid), and
+  // the plate penetration up to which that bound holds (mm; a deeper one forces a rebuild).
+  double rod_tilt_bound = 1, tilt_tolerance = 0;
+
+  std::int32_t body(std::size_t i) const { return body_of[i]; }
   // Centre (x, y, z) of sphere i, contiguous in memory.
   const double* centre(std::size_t i) const {
     return is_rod_sphere(i) ? &rod_centre[i].x : bead_position[i - rod_spheres].data();
