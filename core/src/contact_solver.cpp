@@ -352,35 +352,13 @@ double solve_isolated(const Model& m, State& s, const Contact& c, double wall_v,
   return approach;
 }
 
-// Marks the contacts whose bodies are beads touching nothing else this step.
-void mark_isolated(const Model& m, const std::vector<Contact>& contacts, SolverWorkspace& ws) {
-  ws.contacts_of_body.resize(m.rod_count + m.bead_count, 0);
-  for (const Contact& c : contacts) {
-    ++ws.contacts_of_body[c.body_a];
-    if (c.body_b >= 0)
-      ++ws.contacts_of_body[c.body_b];
-  }
-  ws.isolated.resize(contacts.size());
-  for (std::size_t i = 0; i < contacts.size(); ++i) {
-    const Contact& c = contacts[i];
-    auto lone_bead = [&](int body) { return !is_rod(m, body) && ws.contacts_of_body[body] == 1; };
-    ws.isolated[i] = lone_bead(c.body_a) && (c.body_b < 0 || lone_bead(c.body_b));
-  }
-  for (const Contact& c : contacts) {
-    ws.contacts_of_body[c.body_a] = 0;
-    if (c.body_b >= 0)
-      ws.contacts_of_body[c.body_b] = 0;
-  }
-}
-
 } // namespace
 
 SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>& contacts,
-                           double wall_v, SolverWorkspace& ws) {
+                           const ContactOrder& order, double wall_v, SolverWorkspace& ws) {
   SolveReport report;
   if (contacts.empty())
     return report;
-  mark_isolated(m, contacts, ws);
   ws.approach_speed.resize(contacts.size());
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
   ws.bodies.clear();
@@ -388,8 +366,9 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   ws.island_parent.resize(2 * contacts.size());
   for (std::size_t i = 0; i < ws.island_parent.size(); ++i)
     ws.island_parent[i] = int(i);
-  for (std::size_t i = 0; i < contacts.size(); ++i) {
-    if (ws.isolated[i]) {
+  for (std::size_t k = 0; k < order.index.size(); ++k) {
+    const std::int32_t i = order.index[k];
+    if (k < order.isolated) {
       ws.approach_speed[i] = solve_isolated(m, s, contacts[i], wall_v, report);
       report.sweeps = std::max(report.sweeps, 1);
       continue;

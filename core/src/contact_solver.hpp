@@ -35,10 +35,8 @@ struct ContactConstraint {
 
 struct SolverWorkspace {
   // Per contact, in contact order: the normal approach speed before the solve (read by the plate
-  // noise) and whether it was solved in closed form as an isolated sphere contact.
+  // noise).
   std::vector<double> approach_speed;
-  std::vector<char> isolated;
-  std::vector<int> contacts_of_body; // per global body id, zero between steps
   std::vector<SolverBody> bodies;
   std::vector<ContactConstraint> constraints; // the contacts of the general path
   std::vector<int> local_index;               // global body id -> solver body, -1 when absent
@@ -54,9 +52,10 @@ struct SolveReport {
 };
 
 // Resolves velocities for `contacts` at wall velocity `wall_velocity` (base, lid and side walls
-// move together along z). Writes the new velocities into `state`.
+// move together along z), visiting them in `order` (contacts.hpp): the isolated sphere contacts
+// in closed form, the others by Gauss-Seidel. Writes the new velocities into `state`.
 SolveReport solve_contacts(const Model& model, State& state, const std::vector<Contact>& contacts,
-                           double wall_velocity, SolverWorkspace& ws);
+                           const ContactOrder& order, double wall_velocity, SolverWorkspace& ws);
 
 // Scratch of the overlap projection: per-body corrections of one Jacobi sweep.
 struct ProjectionWorkspace {
@@ -71,11 +70,11 @@ struct ProjectionWorkspace {
 
 // Removes residual overlap by moving bodies along contact normals (Jacobi, then Gauss-Seidel
 // sweeps: overlap_projection.cpp). Velocities are untouched, so no kinetic energy is added.
-// `isolated` (per contact, from the solver) marks sphere contacts whose bodies touch nothing
-// else: each is removed exactly in one move. Returns the largest remaining overlap divided by
+// Contacts are visited in `order` (contacts.hpp); an isolated sphere contact shares no body with
+// another and is removed exactly in one move. Returns the largest remaining overlap divided by
 // the smaller diameter of the pair.
 double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
-                        const std::vector<char>& isolated, double base_z, double lid_z, int sweeps,
+                        const ContactOrder& order, double base_z, double lid_z, int sweeps,
                         ProjectionWorkspace& ws);
 
 } // namespace rodbead

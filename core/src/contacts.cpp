@@ -73,7 +73,7 @@ struct WallBounds {
 // Tests sphere i against the base, the lid and the lateral wall the scene has; returns the steps
 // until its next test.
 std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const WallBounds& w,
-                        ContactScratch& out) {
+                        std::vector<Contact>& out) {
   const double* c = s.centre(i);
   const double r = s.radius(i);
   const std::int32_t id = std::int32_t(i), body = s.body(i);
@@ -81,13 +81,13 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
   const double above = m.lid ? w.lid_z - c[2] - r : std::numeric_limits<double>::infinity();
   bool touching = false;
   if (below < 0) {
-    out.walls.push_back({ContactKind::base, id, -1, body, -1, Vec3::UnitZ(),
-                         Vec3(c[0], c[1], w.base_z), below, plate_material(m, s, i), Vec3::Zero()});
+    out.push_back({ContactKind::base, id, -1, body, -1, Vec3::UnitZ(), Vec3(c[0], c[1], w.base_z),
+                   below, plate_material(m, s, i), Vec3::Zero()});
     touching = true;
   }
   if (above < 0) {
-    out.walls.push_back({ContactKind::lid, id, -1, body, -1, -Vec3::UnitZ(),
-                         Vec3(c[0], c[1], w.lid_z), above, plate_material(m, s, i), Vec3::Zero()});
+    out.push_back({ContactKind::lid, id, -1, body, -1, -Vec3::UnitZ(), Vec3(c[0], c[1], w.lid_z),
+                   above, plate_material(m, s, i), Vec3::Zero()});
     touching = true;
   }
   const Vec3& v = s.body_velocity(i);
@@ -100,31 +100,65 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
     const Vec3 radial = rho > 0 ? Vec3(rx / rho, ry / rho, 0) : Vec3::UnitX();
     double lateral = m.boundary_outer_radius - rho - r;
     if (lateral < 0) {
-      out.sides.push_back({ContactKind::outer_wall, id, -1, body, -1, -radial,
-                           Vec3(mid, mid, c[2]) + radial * m.boundary_outer_radius, lateral,
-                           side_material(m, s, i), Vec3::Zero()});
+      out.push_back({ContactKind::outer_wall, id, -1, body, -1, -radial,
+                     Vec3(mid, mid, c[2]) + radial * m.boundary_outer_radius, lateral,
+                     side_material(m, s, i), Vec3::Zero()});
       touching = true;
     }
     if (m.boundary == LateralBoundary::annulus) {
       const double inner = rho - m.boundary_inner_radius - r;
       if (inner < 0) {
-        out.sides.push_back({ContactKind::inner_wall, id, -1, body, -1, radial,
-                             Vec3(mid, mid, c[2]) + radial * m.boundary_inner_radius, inner,
-                             side_material(m, s, i), Vec3::Zero()});
+        out.push_back({ContactKind::inner_wall, id, -1, body, -1, radial,
+                       Vec3(mid, mid, c[2]) + radial * m.boundary_inner_radius, inner,
+                       side_material(m, s, i), Vec3::Zero()});
         touching = true;
       }
       lateral = std::min(lateral, inner);
     }
-    const double horizontal = (std::hypot(v.x(), v.y()) + swing) * m.dt * kBoundMargin;
+    const double horizontal = (planar_length(v.x(), v.y()) + swing) * m.dt * kBoundMargin;
     wait = std::min(wait, steps_to_close(lateral, horizontal + kRoundoff));
   }
   return touching ? 1 : wait;
 }
 
-bool contact_order(const Contact& a, const Contact& b) {
-  if (a.sphere_a != b.sphere_a)
-    return a.sphere_a < b.sphere_a;
-  return a.kind != b.kind ? a.kind < b.kind : a.sphere_b < b.sphere_b;
+// Isolated contacts first (as found), then the others by (part, first sphere, kind, second
+// sphere), where the parts are sphere pairs, plates, lateral walls. An isolated contact has both
+// bodies beads (or a bead and a wall) with this one contact.
+void order_contacts(const Model& m, const std::vector<Contact>& contacts, ContactOrder& order,
+                    ContactScratch& scratch) {
+  std::vector<int>& count = scratch.contacts_of_body;
+  count.resize(m.rod_count + m.bead_count, 0);
+  for (const Contact& c : contacts) {
+    ++count[c.body_a];
+    if (c.body_b >= 0)
+      ++count[c.body_b];
+  }
+  auto lone_bead = [&](int body) { return std::size_t(body) >= m.rod_count && count[body] == 1; };
+  order.index.clear();
+  scratch.keys.clear();
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Contact& c = contacts[i];
+    if (lone_bead(c.body_a) && (c.body_b < 0 || lone_bead(c.body_b))) {
+      order.index.push_back(std::int32_t(i));
+      continue;
+    }
+    const std::uint64_t part = c.kind == ContactKind::particle                             ? 0
+                               : c.kind == ContactKind::base || c.kind == ContactKind::lid ? 1
+                                                                                           : 2;
+    scratch.keys.push_back({part << 60 | std::uint64_t(c.sphere_a) << 3 | std::uint64_t(c.kind),
+                            std::uint32_t(c.sphere_b + 1), std::int32_t(i)});
+  }
+  order.isolated = order.index.size();
+  std::sort(scratch.keys.begin(), scratch.keys.end(), [](const auto& a, const auto& b) {
+    return a.major != b.major ? a.major < b.major : a.minor < b.minor;
+  });
+  for (const auto& key : scratch.keys)
+    order.index.push_back(key.index);
+  for (const Contact& c : contacts) {
+    count[c.body_a] = 0;
+    if (c.body_b >= 0)
+      count[c.body_b] = 0;
+  }
 }
 
 // Model::check_schedule: tests every listed pair and every sphere's walls, and counts the
@@ -146,10 +180,9 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
     if (d2 < p.reach * p.reach)
       all.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
   }
-  ContactScratch walls;
   for (std::size_t i = 0; i < s.size(); ++i)
-    test_walls(m, s, i, w, walls);
-  const std::size_t total = all.size() + walls.walls.size() + walls.sides.size();
+    test_walls(m, s, i, w, all);
+  const std::size_t total = all.size();
   return misses + (total > found ? total - found : 0);
 }
 
@@ -157,26 +190,21 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
 
 void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double base_z,
                    double lid_z, std::int64_t now, std::vector<Contact>& contacts,
-                   ContactScratch& scratch, ContactCounts& counts) {
+                   ContactOrder& order, ContactScratch& scratch, ContactCounts& counts) {
   contacts.clear();
   counts.pair_checks += list.pair_schedule.for_due(
       now, [&](std::int32_t p) { return test_pair(m, s, list.pairs[p], contacts); });
-  // Pairs come in schedule order, which depends on history: sort them, and the walls likewise.
-  std::sort(contacts.begin(), contacts.end(), contact_order);
   const double horizon = double(TimingWheel::kHorizon) * m.dt;
   const WallBounds w{base_z, lid_z, m.amplitude * m.omega() + std::abs(m.gravity) * horizon};
-  scratch.walls.clear();
-  scratch.sides.clear();
+  const std::size_t pairs = contacts.size();
   const std::uint64_t tested = list.wall_schedule.for_due(
-      now, [&](std::int32_t i) { return test_walls(m, s, std::size_t(i), w, scratch); });
-  std::sort(scratch.walls.begin(), scratch.walls.end(), contact_order);
+      now, [&](std::int32_t i) { return test_walls(m, s, std::size_t(i), w, contacts); });
   // A plate penetrated deeper than the rods' tilt bound allows: the drift bound may not hold,
   // so the list is rebuilt at the next step.
-  for (const Contact& c : scratch.walls)
-    list.stale |= c.gap < -s.tilt_tolerance;
-  std::sort(scratch.sides.begin(), scratch.sides.end(), contact_order);
-  contacts.insert(contacts.end(), scratch.walls.begin(), scratch.walls.end());
-  contacts.insert(contacts.end(), scratch.sides.begin(), scratch.sides.end());
+  for (std::size_t i = pairs; i < contacts.size(); ++i)
+    list.stale |= contacts[i].kind != ContactKind::outer_wall &&
+                  contacts[i].kind != ContactKind::inner_wall &&
+                  contacts[i].gap < -s.tilt_tolerance;
   counts.plate_checks += tested;
   if (m.lid)
     counts.lid_checks += tested;
@@ -184,6 +212,7 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
     counts.boundary_checks += tested;
   if (m.check_schedule)
     counts.schedule_misses += schedule_misses(m, s, list, w, contacts.size());
+  order_contacts(m, contacts, order, scratch);
 }
 
 } // namespace rodbead

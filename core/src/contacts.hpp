@@ -2,10 +2,14 @@
 // Narrow phase: the list of active contacts of one step. A contact is a pair of touching or
 // overlapping spheres of different bodies, or a sphere touching the base, the lid or the lateral
 // wall. Only the pairs and spheres whose schedule says they could touch are tested
-// (neighbour_list.hpp). Contacts are listed in an order that depends only on the configuration
-// (sphere pairs sorted by their sphere ids, then plate contacts and lateral-wall contacts in
-// sphere order), never on how they were found, so that the Gauss-Seidel solver's result is
-// reproducible.
+// (neighbour_list.hpp), and the contacts are listed in the order they were found, which depends
+// on the schedules' history. The order in which the solver visits them is a ContactOrder, in two
+// parts. First the isolated contacts: a bead-bead or bead-wall contact whose beads touch nothing
+// else this step. Each is solved on its own in closed form (contact_solver.cpp), so their order
+// cannot change any result. Then every other contact, in an order that depends only on the
+// configuration (sphere pairs by their sphere ids, then plate contacts, then lateral-wall
+// contacts, by sphere), so that the Gauss-Seidel solver's result is reproducible (and a run
+// resumed from a checkpoint, with fresh schedules, is bitwise the uninterrupted one).
 #include <cstdint>
 #include <vector>
 
@@ -38,14 +42,26 @@ struct ContactCounts {
   std::uint64_t schedule_misses = 0; // with Model::check_schedule: contacts the schedule skipped
 };
 
+// The order in which the solver and the projection visit the contacts (indices into the list).
+struct ContactOrder {
+  std::vector<std::int32_t> index; // the isolated contacts first, then the others, canonically
+  std::size_t isolated = 0;        // how many of `index` are isolated
+};
+
 struct ContactScratch {
-  std::vector<Contact> walls, sides; // plate and lateral-wall contacts before sorting
+  std::vector<int> contacts_of_body; // per global body id, zero between steps
+  struct OrderKey {
+    std::uint64_t major; // part, first sphere, kind
+    std::uint32_t minor; // second sphere + 1
+    std::int32_t index;  // in the list
+  };
+  std::vector<OrderKey> keys;
 };
 
 // Fills `contacts` (cleared first) with every contact of the current configuration at step
-// `now`. base_z and lid_z are the plate heights now.
+// `now`, and `order` with the order of visit above. base_z and lid_z are the plate heights now.
 void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& list, double base_z,
                    double lid_z, std::int64_t now, std::vector<Contact>& contacts,
-                   ContactScratch& scratch, ContactCounts& counts);
+                   ContactOrder& order, ContactScratch& scratch, ContactCounts& counts);
 
 } // namespace rodbead

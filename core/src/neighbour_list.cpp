@@ -139,11 +139,11 @@ double horizontal_speed_bound(const NeighbourList& list, const State& state, con
     const Vec3& a = state.rods.axis[body];
     const double ip = list.rod_inertia_perp;
     const Vec3 L = ip * w + (list.rod_inertia_axis - ip) * w.dot(a) * a;
-    const double swing = (std::abs(L.z()) + s.rod_tilt_bound * std::hypot(L.x(), L.y())) / ip;
-    return std::hypot(v.x(), v.y()) + swing * s.rod_reach;
+    const double swing = (std::abs(L.z()) + s.rod_tilt_bound * planar_length(L.x(), L.y())) / ip;
+    return planar_length(v.x(), v.y()) + swing * s.rod_reach;
   }
   const Vec3& v = state.beads.velocity[std::size_t(body) - state.rods.size()];
-  return std::hypot(v.x(), v.y());
+  return planar_length(v.x(), v.y());
 }
 
 void init_neighbour_list(const Model& model, NeighbourList& list) {

@@ -29,6 +29,7 @@
 //    every step in which it could overlap, and the set of contacts found is exactly that of
 //    testing everything every step: results do not depend on the schedule (check_schedule in
 //    Model verifies it, and a test reads the count of misses).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -77,6 +78,12 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
 // at step `next`, and the horizontal speed bound takes its new velocity.
 void touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
                 std::int64_t next);
+
+// Length of a horizontal vector, for the bounds (std::hypot's care for overflow is not needed
+// here and costs a library call; the bounds' 1e-9 margin covers the difference in rounding).
+inline double planar_length(double x, double y) {
+  return std::sqrt(x * x + y * y);
+}
 
 // Horizontal speed bound of one body in free flight: its horizontal speed, plus for a rod its
 // spheres' largest horizontal speed about the centre.

@@ -144,16 +144,13 @@ Push contact_push(const Model& m, const State& s, const Contact& c, double base_
   return {true, ra, rb, (-g.gap / w) * g.n};
 }
 
-// One Jacobi sweep: every correction from the same configuration, each body moved by the mean of
-// its own. Returns false if nothing overlapped.
+// One Jacobi sweep over the general contacts: every correction from the same configuration, each
+// body moved by the mean of its own. Returns false if nothing overlapped.
 bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
-                  const std::vector<char>& isolated, double base_z, double lid_z,
-                  ProjectionWorkspace& ws) {
+                  const ContactOrder& order, double base_z, double lid_z, ProjectionWorkspace& ws) {
   bool moved = false;
-  for (std::size_t i = 0; i < contacts.size(); ++i) {
-    if (isolated[i])
-      continue;
-    const Contact& c = contacts[i];
+  for (std::size_t k = order.isolated; k < order.index.size(); ++k) {
+    const Contact& c = contacts[order.index[k]];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
@@ -166,17 +163,14 @@ bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts
   return moved;
 }
 
-// One Gauss-Seidel sweep in the given direction. Returns false if nothing overlapped.
+// One Gauss-Seidel sweep over the general contacts in the given direction. Returns false if
+// nothing overlapped.
 bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
-                        const std::vector<char>& isolated, double base_z, double lid_z,
-                        bool forward) {
+                        const ContactOrder& order, double base_z, double lid_z, bool forward) {
   bool moved = false;
-  const std::size_t n = contacts.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = forward ? i : n - 1 - i;
-    if (isolated[k])
-      continue;
-    const Contact& c = contacts[k];
+  const std::size_t first = order.isolated, n = order.index.size();
+  for (std::size_t i = first; i < n; ++i) {
+    const Contact& c = contacts[order.index[forward ? i : n - 1 - (i - first)]];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
@@ -191,27 +185,26 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
 } // namespace
 
 double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
-                        const std::vector<char>& isolated, double base_z, double lid_z, int sweeps,
+                        const ContactOrder& order, double base_z, double lid_z, int sweeps,
                         ProjectionWorkspace& ws) {
   // An isolated sphere contact shares no body with any other: one move removes it exactly (and
   // a sphere's move has no rotational part).
-  for (std::size_t i = 0; i < contacts.size(); ++i) {
-    if (!isolated[i])
-      continue;
-    const Push p = contact_push(m, s, contacts[i], base_z, lid_z);
+  for (std::size_t k = 0; k < order.isolated; ++k) {
+    const Contact& c = contacts[order.index[k]];
+    const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
-    body_position(m, s, contacts[i].body_a) += p.push / m.bead_mass;
-    if (contacts[i].body_b >= 0)
-      body_position(m, s, contacts[i].body_b) -= p.push / m.bead_mass;
+    body_position(m, s, c.body_a) += p.push / m.bead_mass;
+    if (c.body_b >= 0)
+      body_position(m, s, c.body_b) -= p.push / m.bead_mass;
   }
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
-  bool moved = std::find(isolated.begin(), isolated.end(), 0) != isolated.end();
+  bool moved = order.isolated < order.index.size();
   int sweep = 0;
   for (; sweep < sweeps / 2 && moved; ++sweep)
-    moved = jacobi_sweep(m, s, contacts, isolated, base_z, lid_z, ws);
+    moved = jacobi_sweep(m, s, contacts, order, base_z, lid_z, ws);
   for (; sweep < sweeps && moved; ++sweep)
-    moved = gauss_seidel_sweep(m, s, contacts, isolated, base_z, lid_z, sweep % 2 == 0);
+    moved = gauss_seidel_sweep(m, s, contacts, order, base_z, lid_z, sweep % 2 == 0);
   for (int body : ws.bodies)
     ws.local_index[body] = -1;
   ws.bodies.clear();

@@ -29,6 +29,7 @@ struct Workspace {
   Spheres spheres;
   NeighbourList neighbours;
   std::vector<Contact> contacts;
+  ContactOrder contact_order;
   ContactScratch contact_scratch;
   SolverWorkspace solver;
   ProjectionWorkspace projection;
@@ -77,7 +78,7 @@ void fly(const Model& m, State& s) {
 // Stage 5: the narrow phase, with its work counted.
 void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z) {
   ContactCounts counts;
-  find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, s.step, ws.contacts,
+  find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, s.step, ws.contacts, ws.contact_order,
                 ws.contact_scratch, counts);
   s.work.pair_checks += counts.pair_checks;
   s.work.plate_checks += counts.plate_checks;
@@ -110,7 +111,7 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
   double moved = 0;
   for (const Workspace::TouchedBody& t : ws.touched) {
     const Vec3 d = body_position(m, s, t.body) - t.position;
-    double move = std::hypot(d.x(), d.y());
+    double move = planar_length(d.x(), d.y());
     if (std::size_t(t.body) < m.rod_count)
       move += (s.rods.axis[t.body] - t.axis).norm() * ws.spheres.rod_reach;
     moved = std::max(moved, move);
@@ -127,7 +128,8 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   SolveReport report;
   {
     StageTimer t(times.solve);
-    report = solve_contacts(m, s, ws.contacts, m.base_velocity(s.time), ws.solver);
+    report =
+        solve_contacts(m, s, ws.contacts, ws.contact_order, m.base_velocity(s.time), ws.solver);
   }
   {
     StageTimer t(times.noise);
@@ -136,7 +138,7 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   double overlap;
   {
     StageTimer t(times.projection);
-    overlap = project_overlaps(m, s, ws.contacts, ws.solver.isolated, base_z, lid_z,
+    overlap = project_overlaps(m, s, ws.contacts, ws.contact_order, base_z, lid_z,
                                m.position_sweeps, ws.projection);
   }
   Diagnostics& d = s.diagnostics;

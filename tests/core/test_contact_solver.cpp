@@ -26,11 +26,12 @@ std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_
   update_spheres(m, s, spheres);
   refresh_neighbour_list(m, s, spheres, list, 0);
   std::vector<Contact> contacts;
+  ContactOrder order;
   ContactScratch scratch;
   ContactCounts counts;
-  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, scratch, counts);
+  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, order, scratch, counts);
   SolverWorkspace ws;
-  solve_contacts(m, s, contacts, wall_v, ws);
+  solve_contacts(m, s, contacts, order, wall_v, ws);
   return contacts.size();
 }
 

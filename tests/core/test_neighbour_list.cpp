@@ -68,9 +68,10 @@ TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
   update_spheres(m, s, spheres);
   ASSERT_FALSE(refresh_neighbour_list(m, s, spheres, list, 0)); // every body is at rest
   std::vector<Contact> contacts;
+  ContactOrder order;
   ContactScratch scratch;
   ContactCounts counts;
-  find_contacts(m, spheres, list, -1e3, 1e3, 0, contacts, scratch, counts);
+  find_contacts(m, spheres, list, -1e3, 1e3, 0, contacts, order, scratch, counts);
   std::set<std::pair<int, int>> from_list;
   for (const auto& c : contacts)
     from_list.insert({c.sphere_a, c.sphere_b});
