@@ -113,6 +113,32 @@ TEST(ContactSolver, CoulombStickSlipThresholdOfASpherePair) {
   }
 }
 
+TEST(ContactSolver, GeneralPathGivesWaltonsThresholdToo) {
+  // A lone bead pair is solved in closed form. Here a third bead rests on bead 1 (touching along
+  // z, at rest), so the pair's beads have two contacts and go through the general Gauss-Seidel
+  // path. The spectator contact has no approach, hence no normal and no friction impulse, so the
+  // pair's outcome must still be Walton's closed form.
+  const double mu = 0.05, e = 0.3, gn = 40;
+  const double threshold = 3.5 * mu * (1 + e) * gn;
+  for (double factor : {0.5, 2.0}) {
+    const Model m = model_with({{"beads", {{"count", 3}}},
+                                {"plates", {{"lid", false}}},
+                                {"gravity", 0},
+                                {"materials", {{"particle_particle", {{"mu", mu}, {"e", e}}}}}});
+    const double gt = factor * threshold;
+    State s = rodbead::testing::empty_state(m);
+    s.beads.position[0] = Vec3(30, 30, 5);
+    s.beads.position[1] = Vec3(30 + 2 * m.bead_radius - 1e-9, 30, 5);
+    s.beads.position[2] = s.beads.position[1] + Vec3(0, 0, 2 * m.bead_radius - 1e-9);
+    s.beads.velocity[0] = Vec3(gn, gt, 0);
+    ASSERT_EQ(resolve(m, s), 2u);
+    const Vec3 u = contact_velocity(m, s);
+    EXPECT_NEAR(-u.y(), factor <= 1 ? 0.0 : gt - threshold, 1e-9 * gn) << "factor " << factor;
+    EXPECT_NEAR(u.x(), e * gn, 1e-9 * gn);
+    EXPECT_NEAR(s.beads.velocity[2].norm(), 0, 1e-12 * gn);
+  }
+}
+
 TEST(ContactSolver, RestingContactBelowThresholdIsInelastic) {
   const Model m = two_beads(0.05, 0.3);
   const double slow = 0.5 * m.restitution_threshold;
