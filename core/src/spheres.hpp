@@ -53,7 +53,7 @@ struct Spheres {
   }
   // Velocity of the sphere's body and the sphere's swing (zero for a bead).
   const Vec3& body_velocity(std::size_t i) const {
-    return is_rod_sphere(i) ? rod_velocity[i / per_rod] : bead_velocity[i - rod_spheres];
+    return is_rod_sphere(i) ? rod_velocity[body_of[i]] : bead_velocity[i - rod_spheres];
   }
   double swing(std::size_t i) const { return is_rod_sphere(i) ? rod_swing[i] : 0.0; }
 };
