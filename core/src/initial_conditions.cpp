@@ -916,7 +916,7 @@ State make_initial_state(const Model& m) {
     if (sites.size() < m.bead_count) {
       const double bead_area = std::numbers::pi * m.bead_radius * m.bead_radius;
       throw std::runtime_error("cannot place " + std::to_string(m.bead_count) + " beads: only " +
-                               std::to_string(sites.size()) + " fit around the rods (Phi_b <= " +
+                               std::to_string(sites.size()) + " fit (Phi_b <= " +
                                fraction(double(sites.size()) * bead_area / area) + " at Phi_r = " +
                                fraction(phi_r) + "); lower /beads/area_fraction or /beads/count");
     }

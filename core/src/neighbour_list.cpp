@@ -174,7 +174,6 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
   list.drift = 0;
   list.pair_schedule.reset(list.pairs.size(), now);
   list.wall_schedule.reset(s.size(), now);
-  ++list.full_passes;
   list.built = true;
   list.stale = false;
   return true;

@@ -63,7 +63,6 @@ struct NeighbourList {
 
   TimingWheel pair_schedule; // items: pair indices
   TimingWheel wall_schedule; // items: sphere indices
-  std::uint64_t full_passes = 0;
 
   std::size_t size() const { return pairs.size(); }
 };

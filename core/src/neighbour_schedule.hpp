@@ -50,7 +50,6 @@ public:
     scratch_.clear();
     return handled;
   }
-  std::int64_t due_step(std::int32_t item) const { return due_step_[std::size_t(item)]; }
 
 private:
   void file(std::int32_t item, std::int64_t step) {

@@ -85,7 +85,6 @@ void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z
   s.work.lid_checks += counts.lid_checks;
   s.work.boundary_checks += counts.boundary_checks;
   s.work.schedule_misses += counts.schedule_misses;
-  s.work.full_pair_passes = ws.neighbours.full_passes;
 }
 
 // The bodies of this step's contacts, with their poses before any impulse or projection.
