@@ -5,13 +5,15 @@
 // shadows mean disjoint spheres.
 //
 // Three ways, each used only where the cheaper one before it fails:
-// 1. Today's fast path, unchanged (same seed, same state as before): random sequential addition
-//    (RSA) of rods (random heading, or +x for `aligned`), then beads on a random subset of the
-//    free sites of a triangular lattice (commensurate with the periodic box, as wide as leaves
-//    ~10 % spare sites). RSA of rods jams near Phi_r = 0.47 (0.55 aligned) and is slow before
-//    (5.8 s at Phi_r = 0.45, L = 28), so it is used up to kRsaRandom (kRsaAligned). The lattice
-//    runs out of free sites above Phi_b ~ 0.75 - 1.3 Phi_r: each rod blocks every site within a
-//    bead radius of its shadow, about twice its own area.
+// 1. The original fast path, unchanged (same seed, same state as before, to the bit, wherever it
+//    is still used): random sequential addition (RSA) of rods (random heading, or +x for
+//    `aligned`), then beads on a random subset of the free sites of a triangular lattice
+//    (commensurate with the periodic box, as wide as leaves ~10 % spare sites). RSA of rods jams
+//    near Phi_r = 0.47 (0.55 aligned) and was slow before that (5.8 s at Phi_r = 0.45, L = 28),
+//    so it is used up to kRsaRandom (kRsaAligned); rods between that and 0.47 now start from the
+//    compression instead. The lattice runs out of free sites above Phi_b ~ 0.75 - 1.3 Phi_r
+//    once Phi_r >~ 0.1 (each rod blocks every site within a bead radius of its shadow, about
+//    twice its own area); below, it holds up to ~0.8 (0.80 at Phi_r = 0.03, L >= 14).
 // 2. Dense rods: compression. RSA in the domain scaled up about the origin by f0 (box side,
 //    circle and annulus radii and centre; the rods keep their size) such that the scaled Phi_r is
 //    kStartRandom (kStartAligned), then the centres are scaled back to f = 1 in steps of
@@ -31,8 +33,9 @@
 //    deposit reaches again from below), each bead goes to the lowest free position touching two
 //    disks already there (beads, rod spheres, the floor line or a wall); then the beads keep a
 //    random subset of those positions, as on the lattice. The deposit packs beads against the
-//    rods (no blocked lattice sites) and reaches Phi_b ~ 0.80 - 1.2 Phi_r at L = 14 (0.62 at
-//    Phi_r = 0.15, 0.55 at 0.21), against 0.75 - 1.3 Phi_r for the lattice. Denser mixtures
+//    rods (no blocked lattice sites) and reaches Phi_b ~ 0.80 - 1.2 Phi_r at L = 8-56 (0.62 at
+//    Phi_r = 0.15, 0.55 at 0.21), but a disordered deposit wastes more than the lattice where
+//    rods are few, so it comes after the lattice, not instead of it. Denser mixtures
 //    (Phi_r + Phi_b ~ 0.8 and Phi_r >= 0.1) need crystalline beads fitted around every rod; the
 //    compression above (with the beads, from a lattice or a deposit) reached them only at
 //    L = 8-14 in 5-20 s, or stalled, so they fail with a message naming the key to lower.
