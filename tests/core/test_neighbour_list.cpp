@@ -11,8 +11,10 @@
 #include "neighbour_list.hpp"
 #include "rodbead/simulator.hpp"
 #include "scene_builders.hpp"
+#include <string>
 
 using namespace rodbead;
+using nlohmann::json;
 using rodbead::testing::model_with;
 
 namespace {
@@ -84,13 +86,24 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   // The narrow phase tests a pair or a wall only when its schedule says it could touch. With
   // Model::check_schedule every step also tests everything and counts the contacts the schedule
   // skipped, and the spheres that moved farther in the plane than the list's drift bound: over a
-  // dense stirred mixture with rods, base and lid, and a circular wall, there must be none, while
-  // the schedules skip most tests. (Checked to fail: closing bounds of pairs at 0.2x, plate
-  // bounds with 0.1x the plate speed and gravity terms, the drift growing at 0.3x: 16,000-270,000
-  // misses.)
-  for (const char* boundary : {"none", "circle"}) {
-    Model m = model_with({{"box", {{"L", 4}}},
-                          {"boundary", {{"type", boundary}}},
+  // dense stirred mixture with rods (periodic, in a circle, in an annulus, and without a lid)
+  // there must be none, while the schedules skip most tests. (Checked to fail: closing bounds of
+  // pairs at 0.2x, plate bounds with 0.1x the plate speed and gravity terms, the drift growing at
+  // 0.3x: 16,000-270,000 misses.)
+  struct Case {
+    const char* boundary;
+    bool lid;
+  };
+  for (const Case& c :
+       {Case{"none", true}, Case{"circle", true}, Case{"annulus", true}, Case{"none", false}}) {
+    const std::string boundary = std::string(c.boundary) + (c.lid ? "" : ", no lid");
+    json boundary_json = {{"type", c.boundary}};
+    const bool annulus = std::string(c.boundary) == "annulus";
+    if (annulus)
+      boundary_json["inner_diameter"] = 4.0; // rod lengths, in a 6-rod-length box
+    Model m = model_with({{"box", {{"L", annulus ? 6 : 4}}},
+                          {"boundary", boundary_json},
+                          {"plates", {{"lid", c.lid}}},
                           {"rods", {{"area_fraction", 0.15}}},
                           {"beads", {{"area_fraction", 0.45}}}});
     m.check_schedule = true;
