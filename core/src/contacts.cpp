@@ -49,20 +49,27 @@ inline double pair_distance2(const Spheres& s, const SpherePair& p, double& dx, 
   return dx * dx + dy * dy + dz * dz;
 }
 
-// Tests one pair: records a contact if it overlaps; returns the steps until its next test.
-std::int64_t test_pair(const Model& m, const Spheres& s, const SpherePair& p,
-                       std::vector<Contact>& out) {
+// Tests pair `index` at step `now`: records a contact if it overlaps, keeps the test (step, gap,
+// closing per step) in the list; returns the steps until its next test.
+std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, std::int32_t index,
+                       std::int64_t now, std::vector<Contact>& out) {
+  const SpherePair& p = list.pairs[index];
   double dx, dy, dz;
   const double d2 = pair_distance2(s, p, dx, dy, dz);
-  if (d2 < p.reach * p.reach) {
-    out.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
-    return 1;
-  }
   const double closing = ((s.body_velocity(p.first) - s.body_velocity(p.second)).norm() +
                           s.swing(p.first) + s.swing(p.second)) *
                              m.dt * kBoundMargin +
                          kRoundoff;
-  return steps_to_close(std::sqrt(d2) - p.reach, closing);
+  list.pair_tested[index] = now;
+  list.pair_closing[index] = closing;
+  if (d2 < p.reach * p.reach) {
+    out.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
+    list.pair_gap[index] = -1;
+    return 1;
+  }
+  const double gap = std::sqrt(d2) - p.reach;
+  list.pair_gap[index] = gap;
+  return steps_to_close(gap, closing);
 }
 
 struct WallBounds {
@@ -193,7 +200,7 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
                    ContactOrder& order, ContactScratch& scratch, ContactCounts& counts) {
   contacts.clear();
   counts.pair_checks += list.pair_schedule.for_due(
-      now, [&](std::int32_t p) { return test_pair(m, s, list.pairs[p], contacts); });
+      now, [&](std::int32_t p) { return test_pair(m, s, list, p, now, contacts); });
   const double horizon = double(TimingWheel::kHorizon) * m.dt;
   const WallBounds w{base_z, lid_z, m.amplitude * m.omega() + std::abs(m.gravity) * horizon};
   const std::size_t pairs = contacts.size();

@@ -151,6 +151,7 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
   list.box = model.box_length;
   list.periodic = model.periodic();
   list.built = false;
+  list.dt = model.dt;
   list.rod_inertia_perp = model.rod.inertia_perp;
   list.rod_inertia_axis = model.rod.inertia_axis;
 }
@@ -172,6 +173,9 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
   for (std::size_t i = 0; model.check_schedule && i < s.size(); ++i)
     list.check_anchor.insert(list.check_anchor.end(), s.centre(i), s.centre(i) + 2);
   list.drift = 0;
+  list.pair_tested.assign(list.pairs.size(), now);
+  list.pair_gap.assign(list.pairs.size(), -1.0); // each pair is tested at `now` before any use
+  list.pair_closing.assign(list.pairs.size(), 0.0);
   list.pair_schedule.reset(list.pairs.size(), now);
   list.wall_schedule.reset(s.size(), now);
   list.built = true;
@@ -180,7 +184,8 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
 }
 
 void touch_body(const State& state, const Spheres& s, NeighbourList& list, int body,
-                std::int64_t next) {
+                double speed_change, double jump, std::int64_t now) {
+  const double extra_closing = speed_change * list.dt * kBoundMargin;
   std::size_t first, last;
   if (std::size_t(body) < state.rods.size()) {
     first = std::size_t(body) * s.per_rod;
@@ -190,9 +195,18 @@ void touch_body(const State& state, const Spheres& s, NeighbourList& list, int b
     last = first + 1;
   }
   for (std::size_t i = first; i < last; ++i) {
-    for (int k = list.pair_start[i]; k < list.pair_start[i + 1]; ++k)
-      list.pair_schedule.bring_forward(list.pair_index[k], next);
-    list.wall_schedule.bring_forward(std::int32_t(i), next);
+    for (int k = list.pair_start[i]; k < list.pair_start[i + 1]; ++k) {
+      const std::int32_t p = list.pair_index[k];
+      const double gap = list.pair_gap[p] -
+                         double(now - list.pair_tested[p]) * list.pair_closing[p] -
+                         jump * kBoundMargin;
+      const double closing = list.pair_closing[p] + extra_closing;
+      list.pair_tested[p] = now;
+      list.pair_gap[p] = gap;
+      list.pair_closing[p] = closing;
+      list.pair_schedule.bring_forward(p, now, gap < 0 ? 1 : steps_to_close(gap, closing));
+    }
+    list.wall_schedule.bring_forward(std::int32_t(i), now + 1);
   }
   list.horizontal_speed =
       std::max(list.horizontal_speed, horizontal_speed_bound(list, state, s, body) * kBoundMargin);

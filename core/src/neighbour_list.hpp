@@ -22,13 +22,17 @@
 //    the relative velocity of two free bodies is constant (gravity moves both alike), so a pair
 //    with surface gap g whose bodies separate at relative speed at most
 //        c = |v_a - v_b| + swing_a + swing_b
-//    cannot touch for floor(g / (c dt)) steps. A body whose velocity or position a contact
-//    changes has all its pairs brought forward to the next step. Sphere-wall tests (base, lid,
-//    lateral wall) are scheduled the same way with the sphere's speed bound, gravity's gain over
-//    the schedule's horizon and the plate's peak speed. A pair or wall is therefore tested in
-//    every step in which it could overlap, and the set of contacts found is exactly that of
-//    testing everything every step: results do not depend on the schedule (check_schedule in
-//    Model verifies it, and a test reads the count of misses).
+//    cannot touch for floor(g / (c dt)) steps. Each test keeps its step, g and c dt. When a
+//    contact changes a body's velocity by dv (and its spin by dw) and moves it by d, its pairs
+//    are not retested: the last test is carried forward in closed form, since the gap now is at
+//    least g - (steps since) c dt - |d| and from now on closes at most at
+//    c + |dv| + |dw| (largest sphere offset) (the triangle inequality), and the pair's next test
+//    is brought forward if that says so. Its wall tests are brought forward to the next step.
+//    Sphere-wall tests (base, lid, lateral wall) are scheduled the same way with the sphere's speed
+//    bound, gravity's gain over the schedule's horizon and the plate's peak speed. A pair or wall
+//    is therefore tested in every step in which it could overlap, and the set of contacts found is
+//    exactly that of testing everything every step: results do not depend on the schedule
+//    (check_schedule in Model verifies it, and a test reads the count of misses).
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -61,6 +65,12 @@ struct NeighbourList {
 
   std::vector<double> check_anchor; // with Model::check_schedule: (x, y) of each sphere at build
 
+  // The last test of each pair, made or carried forward (touch_body): its step, the gap then
+  // (mm) and the closing per step it assumed (mm).
+  std::vector<std::int64_t> pair_tested;
+  std::vector<double> pair_gap, pair_closing;
+  double dt = 0;
+
   TimingWheel pair_schedule; // items: pair indices
   TimingWheel wall_schedule; // items: sphere indices
 
@@ -73,10 +83,12 @@ void init_neighbour_list(const Model& model, NeighbourList& list);
 // Returns true when it rebuilt.
 bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& spheres,
                             NeighbourList& list, std::int64_t now);
-// A contact changed body `body`'s velocity or pose at this step: its pairs and wall tests are due
-// at step `next`, and the horizontal speed bound takes its new velocity.
+// A contact changed body `body`'s velocity by speed_change (|dv| + |dw| times the largest sphere
+// offset) and moved its spheres by at most `jump` at step `now`: its pairs' last tests are
+// carried forward, its wall tests are due at the next step, and the horizontal speed bound takes
+// its new velocity.
 void touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
-                std::int64_t next);
+                double speed_change, double jump, std::int64_t now);
 
 // Length of a horizontal vector, for the bounds (std::hypot's care for overflow is not needed
 // here and costs a library call; the bounds' 1e-9 margin covers the difference in rounding).

@@ -33,6 +33,10 @@ public:
     if (due_step_[std::size_t(item)] > step)
       file(item, step);
   }
+  // The same for the step `steps` after `now`, clamped and rounded as in for_due.
+  void bring_forward(std::int32_t item, std::int64_t now, std::int64_t steps) {
+    bring_forward(item, due(now, steps));
+  }
   // Calls wait(item) for every item due at `now`; wait returns the steps until the item's next
   // test (clamped to [1, kHorizon]). Returns the number of items handled.
   template <class F> std::uint64_t for_due(std::int64_t now, F wait) {
@@ -42,16 +46,17 @@ public:
       if (due_step_[std::size_t(item)] != now)
         continue; // a stale entry: the item was brought forward or already handled
       ++handled;
-      std::int64_t steps = wait(item);
-      steps = steps < 1 ? 1 : steps > kHorizon ? kHorizon : steps;
-      const std::int64_t due = now + steps;
-      file(item, steps < kFine ? due : due & ~(kCoarse - 1));
+      file(item, due(now, wait(item)));
     }
     scratch_.clear();
     return handled;
   }
 
 private:
+  static std::int64_t due(std::int64_t now, std::int64_t steps) {
+    steps = steps < 1 ? 1 : steps > kHorizon ? kHorizon : steps;
+    return steps < kFine ? now + steps : (now + steps) & ~(kCoarse - 1);
+  }
   void file(std::int32_t item, std::int64_t step) {
     due_step_[std::size_t(item)] = step;
     slots_[std::size_t(step & (kSlots - 1))].push_back(item);

@@ -37,7 +37,7 @@ struct Workspace {
   // The bodies of this step's contacts, once each, with their poses before the projection.
   struct TouchedBody {
     int body;
-    Vec3 position, axis;
+    Vec3 position, axis, velocity, angular_velocity;
   };
   std::vector<TouchedBody> touched;
   std::vector<char> is_touched; // per global body id
@@ -95,8 +95,9 @@ void collect_touched(const Model& m, const State& s, Workspace& ws) {
       return;
     ws.is_touched[body] = 1;
     const bool rod = std::size_t(body) < m.rod_count;
-    ws.touched.push_back(
-        {body, body_position(m, s, body), rod ? s.rods.axis[body] : Vec3(Vec3::Zero())});
+    ws.touched.push_back({body, body_position(m, s, body),
+                          rod ? s.rods.axis[body] : Vec3(Vec3::Zero()), body_velocity(m, s, body),
+                          body_angular_velocity(m, s, body)});
   };
   for (const Contact& c : ws.contacts) {
     add(c.body_a);
@@ -108,13 +109,16 @@ void collect_touched(const Model& m, const State& s, Workspace& ws) {
 // brought forward to the next step and the drift bound takes the projection's moves.
 void reschedule(const Model& m, const State& s, Workspace& ws) {
   double moved = 0;
+  const double reach = ws.spheres.rod_reach;
   for (const Workspace::TouchedBody& t : ws.touched) {
+    const bool rod = std::size_t(t.body) < m.rod_count;
     const Vec3 d = body_position(m, s, t.body) - t.position;
-    double move = planar_length(d.x(), d.y());
-    if (std::size_t(t.body) < m.rod_count)
-      move += (s.rods.axis[t.body] - t.axis).norm() * ws.spheres.rod_reach;
-    moved = std::max(moved, move);
-    touch_body(s, ws.spheres, ws.neighbours, t.body, s.step + 1);
+    const double turn = rod ? (s.rods.axis[t.body] - t.axis).norm() * reach : 0.0;
+    moved = std::max(moved, planar_length(d.x(), d.y()) + turn);
+    const double speed_change =
+        (body_velocity(m, s, t.body) - t.velocity).norm() +
+        (rod ? (body_angular_velocity(m, s, t.body) - t.angular_velocity).norm() * reach : 0.0);
+    touch_body(s, ws.spheres, ws.neighbours, t.body, speed_change, d.norm() + turn, s.step);
     ws.is_touched[t.body] = 0;
   }
   ws.neighbours.drift += moved * (1 + 1e-9);

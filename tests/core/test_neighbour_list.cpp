@@ -89,7 +89,9 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   // dense stirred mixture with rods (periodic, in a circle, in an annulus, and without a lid)
   // there must be none, while the schedules skip most tests. (Checked to fail: closing bounds of
   // pairs at 0.2x, plate bounds with 0.1x the plate speed and gravity terms, the drift growing at
-  // 0.3x: 16,000-270,000 misses.)
+  // 0.3x: 16,000-270,000 misses; a pair's last test carried past a contact without the velocity
+  // change: 450-1,160. Without the projection's move it still passes: those moves, ~1e-5 mm, are
+  // far below the gaps.)
   struct Case {
     const char* boundary;
     bool lid;
