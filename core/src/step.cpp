@@ -7,7 +7,7 @@
 //   6. solve            impulses: compression, restitution, energy guard (contact_solver.cpp)
 //   7. noise            rotational kicks at rod-plate impacts (plate_noise.cpp)
 //   8. projection       residual overlap removed without touching velocities
-//   9. reschedule       bodies that took part in a contact have their tests brought forward
+//   9. reschedule       the schedules of the bodies that took part in a contact take the change
 // A stage that the scene does not need costs nothing: no beads, no bead loops; no lid, no lid
 // pass; eps = 0, no random numbers; no lateral wall, no wall pass.
 #include <chrono>
@@ -105,8 +105,9 @@ void collect_touched(const Model& m, const State& s, Workspace& ws) {
   }
 }
 
-// Stage 9: the touched bodies' velocities and poses changed, so their pair and wall tests are
-// brought forward to the next step and the drift bound takes the projection's moves.
+// Stage 9: the touched bodies' velocities and poses changed: their pairs' last tests are carried
+// forward with the change (neighbour_list.hpp), their wall tests are due at the next step, and
+// the drift bound takes the projection's horizontal moves.
 void reschedule(const Model& m, const State& s, Workspace& ws) {
   double moved = 0;
   const double reach = ws.spheres.rod_reach;
