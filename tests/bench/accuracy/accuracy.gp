@@ -1,4 +1,5 @@
-# Figures of docs/ACCURACY.md from the data/plot_*.dat files that tables.sh writes:
+# Figures of docs/ACCURACY.md from the data/plot_*.dat files that tables.sh writes (and, for the
+# seed means of panel (iv), data/flock_dt{,_seeds}.jsonl through jq):
 #   gnuplot -e "dir='tests/bench/accuracy/data'; out='docs/figures'" tests/bench/accuracy/accuracy.gp
 if (!exists("dir")) dir = 'tests/bench/accuracy/data'
 if (!exists("out")) out = 'docs/figures'
@@ -40,10 +41,18 @@ set title "(iv) flock scene (106 rods, 4738 beads): rod speed along the axis"
 set ylabel "v(dt) - v(1.25 us)  (mm/s)"
 vf = real(system("awk 'NR==1 || $1 < m {m = $1; v = $2} END {print v}' ".dir."/plot_flock_dt.dat"))
 ef = real(system("awk 'NR==1 || $1 < m {m = $1; e = $3} END {print e}' ".dir."/plot_flock_dt.dat"))
-plot dir.'/plot_flock_dt.dat' u 6:($2 - vf):(sqrt($3**2 + ef**2)) w yerrorbars pt 7 t "0.5 s after 0.3 s, +-1 s.e. (blocks)", \
+# The five realisations per dt (seed 1 of flock_dt.jsonl, seeds 2-5 of flock_dt_seeds.jsonl), as in
+# the second table of (iv) in tables.sh: dt, mean - mean at the smallest dt, s.e. of that
+# difference (s.e. over the seeds), mean CPU s per simulated s.
+set key bottom left Left reverse
+flock_seed_means = "< cat ".dir."/flock_dt.jsonl ".dir."/flock_dt_seeds.jsonl | jq -s -r 'group_by(.dt) | map(map(.rod_along) as $x | ($x|length) as $n | ($x|add/$n) as $m | [.[0].dt, $m, ((($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt), (map(.cpu_per_sim_s)|add/length)]) | min_by(.[0]) as $r | .[] | [.[0], .[1] - $r[1], ((.[2]*.[2] + $r[2]*$r[2])|sqrt), .[3]] | @tsv'"
+plot dir.'/plot_flock_dt.dat' u 6:($2 - vf):(sqrt($3**2 + ef**2)) w yerrorbars pt 7 t "seed 1: 0.5 s after 0.3 s, +-1 s.e. (blocks)", \
      ''                       u 6:($2 - vf):(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \
+     flock_seed_means u 4:2:3 w yerrorbars pt 5 lc rgb "dark-red" t "mean of seeds 1-5, +-1 s.e. over seeds", \
+     ''               u 4:2:(sprintf("%g", $1*1e6)) w labels offset 0,-1.2 tc rgb "dark-red" notitle, \
      0 w l lc rgb "gray" notitle
 unset multiplot
+set key noreverse Right
 
 # ---------------------------------------------------- accuracy_solver.png: solver knobs, flock
 # x: the mean number of Gauss-Seidel sweeps per step (the solver's work; the CPU times of these

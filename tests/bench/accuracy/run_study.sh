@@ -5,8 +5,8 @@
 #
 #   tests/bench/accuracy/run_study.sh [BUILD_DIR] [SECTION ...]
 #
-# Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_solver tau tau_dt
-# (default: all).
+# Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_solver
+# tau tau_dt (default: all).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -18,7 +18,7 @@ build=${1:-$root/build}
 bin=${ACCURACY_STUDY:-$build/bin/accuracy_study}
 [[ -x $bin ]] || { echo "run_study.sh: no $bin (cmake --build $build --target accuracy_study)" >&2; exit 1; }
 sections=("$@")
-[[ ${#sections[@]} -gt 0 ]] || sections=(impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_solver tau tau_dt)
+[[ ${#sections[@]} -gt 0 ]] || sections=(impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_solver tau tau_dt)
 data=$here/data
 mkdir -p "$data"
 dts=(2e-5 1e-5 5e-6 2.5e-6 1.25e-6)
@@ -55,6 +55,10 @@ for section in "${sections[@]}"; do
       run bed_threshold bed --dt 6.25e-7 --seconds 0.5 --transient 0.2 --kick 10 ;;
     flock_dt)  # the flock scene at five time steps (default solver)
       for dt in "${dts[@]}"; do run flock_dt flock --dt "$dt" --seconds 0.5 --transient 0.3; done ;;
+    flock_dt_seeds)  # four more realisations per dt: the same 0.3 s start as flock_dt at each dt,
+      # then 0.5 s with the noise seed 2-5 (tables.sh averages them with flock_dt's seed 1); ~4 min
+      for seed in 2 3 4 5; do for dt in "${dts[@]}"; do
+        run flock_dt_seeds flock --dt "$dt" --seconds 0.5 --transient 0.3 --set seed=$seed; done; done ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \

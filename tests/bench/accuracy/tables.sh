@@ -75,6 +75,26 @@ if [[ -s $d/flock_dt.jsonl ]]; then
   jq -r '"\(.dt) \(.rod_along) \(.rod_along_error) \(.bead_vxy) \(.bead_vxy_error) \(.cpu_per_sim_s)"' "$d/flock_dt.jsonl" > "$d/plot_flock_dt.dat"
 fi
 
+if [[ -s $d/flock_dt.jsonl && -s $d/flock_dt_seeds.jsonl ]]; then
+  # Five realisations per dt: seed 1 of flock_dt.jsonl and seeds 2-5 of flock_dt_seeds.jsonl (same
+  # 0.3 s start per dt); mean and s.e. over them, relative to the smallest dt. accuracy.gp reads
+  # the same means through flock_seed_means (defined there).
+  echo
+  echo "Five realisations per dt (the table's seed 1 and seeds 2-5), mean and standard error over them,"
+  echo "relative to 1.25 us:"
+  echo
+  echo "| dt (us) | rod speed along axis, seeds 1 / 2 / 3 / 4 / 5 (mm/s) | mean (mm/s) | v - v(1.25 us), relative | bead <\|v_xy\|> (mm/s) | relative | unresolved per step | max overlap / d, min - max | CPU s per sim. s, mean |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  cat "$d/flock_dt.jsonl" "$d/flock_dt_seeds.jsonl" | jq -s -r "$SIG"'
+    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
+      | {m: $m, se: ((($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt)};
+    group_by(.dt) | map({dt: .[0].dt, per: map(.rod_along*100|round/100|tostring)|join(" / "),
+      a: ms(.rod_along), b: ms(.bead_vxy), u: (map(.unresolved_per_step)|add/length),
+      o: "\(map(.max_overlap_over_diameter)|min|sig2) - \(map(.max_overlap_over_diameter)|max|sig2)",
+      c: (map(.cpu_per_sim_s)|add/length)}) | min_by(.dt) as $r | sort_by(-.dt)[]
+    | "| \(.dt*1e6) | \(.per) | \(.a.m*1000|round/1000) +- \(.a.se*1000|round/1000) | \((.a.m-$r.a.m)/$r.a.m*1000|round/10) +- \(((.a.se*.a.se+$r.a.se*$r.a.se)|sqrt)/$r.a.m*1000|round/10) % | \(.b.m*1000|round/1000) +- \(.b.se*1000|round/1000) | \((.b.m-$r.b.m)/$r.b.m*10000|round/100) % | \(.u|sig2) | \(.o) | \(.c*10|round/10) |"'
+fi
+
 if [[ -s $d/flock_solver.jsonl ]]; then
   echo
   echo "### Solver knobs on the flock scene (dt = 5 us, common start after 0.3 s, 0.3 s each)"
