@@ -127,6 +127,32 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   }
 }
 
+TEST(NeighbourList, WallTestFollowsAVelocityChange) {
+  // Bead 0 floats at rest (no gravity, still plates) 0.3 mm below the lid, so its lid test is
+  // scheduled a full horizon (255 steps) ahead. Bead 1, right below it, comes up at 500 mm/s and
+  // (e = 1) hands it its velocity: bead 0 must now meet the lid within 120 steps. Only bringing
+  // its wall test forward after the collision catches the lid contact (bead 0 comes back down at
+  // e times 500 mm/s) with no contact missed. (Checked to fail, 115 misses, without it; the
+  // dense mixture above then misses 87.)
+  Model m = model_with({{"beads", {{"count", 2}}},
+                        {"gravity", 0},
+                        {"plates", {{"gap", 3.0}, {"amplitude", 0}}},
+                        {"materials", {{"particle_particle", {{"mu", 0}, {"e", 1}}}}}});
+  m.check_schedule = true;
+  State s = rodbead::testing::empty_state(m);
+  const double lid = m.base_height(0) + m.gap, r = m.bead_radius;
+  s.beads.position[0] = Vec3(30, 30, lid - r - 0.3);
+  s.beads.position[1] = Vec3(30, 30, lid - r - 0.3 - 2 * r - 0.05);
+  s.beads.velocity[1] = Vec3(0, 0, 500);
+  Simulator sim(m, s);
+  for (int i = 0; i < 300; ++i)
+    sim.step();
+  EXPECT_NEAR(sim.state().beads.velocity[0].z(), -m.bead_wall.e * 500, 1e-6)
+      << "bead 0 did not meet the lid once";
+  EXPECT_LE(sim.state().beads.position[0].z(), lid - r + 1e-6);
+  EXPECT_EQ(sim.state().work.schedule_misses, 0u);
+}
+
 TEST(NeighbourList, CollisionAcrossThePeriodicBoundary) {
   // Two equal beads straddling x = 0 = L, approaching head-on, e = 1 and mu = 0: they swap
   // velocities exactly as they would in the middle of the box.
