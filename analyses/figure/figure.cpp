@@ -87,6 +87,20 @@ reader::Error error(const std::string& path, const std::string& what) {
   return reader::Error(path + ": " + what);
 }
 
+// Opens a dataset of the result file at `path`, or throws naming the file.
+h5::Handle open_dataset(long long file, const std::string& path, const std::string& dataset) {
+  if (!h5::path_exists(as_hid(file), dataset))
+    throw error(path, "no dataset " + dataset);
+  return h5::dataset_handle(H5Dopen2(as_hid(file), dataset.c_str(), H5P_DEFAULT));
+}
+
+std::size_t element_count(const h5::Handle& dataset) {
+  std::size_t n = 1;
+  for (auto x : h5::dataset_dims(dataset.get()))
+    n *= x;
+  return n;
+}
+
 } // namespace
 
 Result::Result(const std::string& path) : path_(path) {
@@ -121,20 +135,14 @@ bool Result::has(const std::string& object) const {
 }
 
 std::vector<std::uint64_t> Result::dims(const std::string& dataset) const {
-  if (!has(dataset))
-    throw error(path_, "no dataset " + dataset);
-  h5::Handle d = h5::dataset_handle(H5Dopen2(as_hid(file_), dataset.c_str(), H5P_DEFAULT));
+  h5::Handle d = open_dataset(file_, path_, dataset);
   const auto dims = h5::dataset_dims(d.get());
   return {dims.begin(), dims.end()};
 }
 
 std::vector<double> Result::doubles(const std::string& dataset) const {
-  if (!has(dataset))
-    throw error(path_, "no dataset " + dataset);
-  h5::Handle d = h5::dataset_handle(H5Dopen2(as_hid(file_), dataset.c_str(), H5P_DEFAULT));
-  std::size_t n = 1;
-  for (auto x : h5::dataset_dims(d.get()))
-    n *= x;
+  h5::Handle d = open_dataset(file_, path_, dataset);
+  const std::size_t n = element_count(d);
   std::vector<double> out(n);
   if (n > 0 && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw error(path_, "cannot read " + dataset + " as numbers");
@@ -142,12 +150,8 @@ std::vector<double> Result::doubles(const std::string& dataset) const {
 }
 
 std::vector<std::string> Result::strings(const std::string& dataset) const {
-  if (!has(dataset))
-    throw error(path_, "no dataset " + dataset);
-  h5::Handle d = h5::dataset_handle(H5Dopen2(as_hid(file_), dataset.c_str(), H5P_DEFAULT));
-  std::size_t n = 1;
-  for (auto x : h5::dataset_dims(d.get()))
-    n *= x;
+  h5::Handle d = open_dataset(file_, path_, dataset);
+  const std::size_t n = element_count(d);
   h5::Handle file_type = h5::type_handle(H5Dget_type(d.get()));
   if (H5Tget_class(file_type.get()) != H5T_STRING || H5Tis_variable_str(file_type.get()) <= 0)
     throw error(path_, dataset + " is not a variable-length string dataset");
