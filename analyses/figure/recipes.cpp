@@ -30,9 +30,18 @@ std::invalid_argument bad(const std::string& recipe, const std::string& what) {
 const Result& single(const Inputs& in, const std::string& analysis, const std::string& recipe) {
   const auto rs = in.of(analysis);
   if (rs.size() != 1)
-    throw bad(recipe, "needs exactly one rb-" + analysis + " result, got " +
-                          std::to_string(rs.size()));
+    throw bad(recipe,
+              "needs exactly one rb-" + analysis + " result, got " + std::to_string(rs.size()));
   return *rs.front();
+}
+
+// Every result of an analysis; at least one is required.
+std::vector<const Result*> some(const Inputs& in, const std::string& analysis,
+                                const std::string& recipe) {
+  auto rs = in.of(analysis);
+  if (rs.empty())
+    throw bad(recipe, "needs rb-" + analysis + " results");
+  return rs;
 }
 
 std::string title_line(const Options& o) {
@@ -107,7 +116,8 @@ Anchor anchor(const std::vector<Series>& series, bool logx = false, bool logy = 
   bool found = false;
   for (const auto& [x, y] : series) {
     for (std::size_t i = 0; i < x.size() && i < y.size() && !found; ++i)
-      if (std::isfinite(x[i]) && std::isfinite(y[i]) && (!logx || x[i] > 0) && (!logy || y[i] > 0)) {
+      if (std::isfinite(x[i]) && std::isfinite(y[i]) && (!logx || x[i] > 0) &&
+          (!logy || y[i] > 0)) {
         ax = x[i];
         ay = y[i];
         found = true;
@@ -130,8 +140,7 @@ std::map<std::string, std::string> phase_labels(const Inputs& in) {
   return out;
 }
 
-std::string render(const Options& o, const std::string& body, int width, int height,
-                   Figure& fig) {
+std::string render(const Options& o, const std::string& body, int width, int height, Figure& fig) {
   return render_gnuplot(body, size_or(o.width, width), size_or(o.height, height), o.gnuplot,
                         &fig.script);
 }
@@ -202,7 +211,8 @@ Figure orientation(const Options& o, const Inputs& in) {
           "set xlabel 't (s)'\nset ylabel 'C(t)'\nset logscale y\nset yrange [0.01:1.2]\n"
           "set key bottom left\n" +
           plot_c + "\n";
-  body += "unset logscale\nset yrange [*:*]\nset logscale xy\nset offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
+  body += "unset logscale\nset yrange [*:*]\nset logscale xy\nset offsets graph 0.1, graph 0.1, "
+          "graph 0.1, graph 0.1\n"
           "set title '(d) τ vs ε'\nset xlabel 'ε (mm^{-1})'\nset ylabel 'τ (s)'\n";
   std::string plot_d = "plot $T u 1:2:3 w yerrorbars pt 7 lt 1 title 'τ (fit of C(t))'";
   fig.summary.values["tau_vs_eps"] = {{"eps", eps}, {"tau", tau}, {"tau_error", tau_error}};
@@ -216,8 +226,7 @@ Figure orientation(const Options& o, const Inputs& in) {
     fig.summary.values["exponent"] = b;
     fig.summary.values["exponent_error"] = be;
   } else {
-    fig.summary.add("exponent b of tau = A eps^b (paper: -2)",
-                    "not fitted (fewer than two eps)");
+    fig.summary.add("exponent b of tau = A eps^b (paper: -2)", "not fitted (fewer than two eps)");
   }
   body += "set key bottom left\n" + plot_d + zd.clause + "\n";
   fig.caption = "Fig. 1c-d: single-rod orientation autocorrelation C(t) for " +
@@ -243,9 +252,7 @@ const PhaseStyle kPhaseStyles[] = {
 };
 
 Figure phase_diagram(const Options& o, const Inputs& in) {
-  const auto rs = in.of("phase");
-  if (rs.empty())
-    throw bad("phase-diagram", "needs rb-phase results");
+  const auto rs = some(in, "phase", "phase-diagram");
   std::map<std::string, std::vector<std::vector<double>>> points; // phase -> {phi_b, phi_r}
   Figure fig;
   json rows = json::array();
@@ -266,8 +273,12 @@ Figure phase_diagram(const Options& o, const Inputs& in) {
       const State* s = i < r->inputs().size() ? in.state(r->inputs()[i]) : nullptr;
       const double tr = s ? s->target_phi_r() : phi_r[i], tb = s ? s->target_phi_b() : phi_b[i];
       fig.summary.add(state_label(tr, tb, true), phase[i] + " (P = " + sig(p[i], 2) + ")");
-      rows.push_back({{"phi_r", phi_r[i]}, {"phi_b", phi_b[i]}, {"phase", phase[i]},
-                      {"P", p[i]}, {"nominal_phi_r", tr}, {"nominal_phi_b", tb}});
+      rows.push_back({{"phi_r", phi_r[i]},
+                      {"phi_b", phi_b[i]},
+                      {"phase", phase[i]},
+                      {"P", p[i]},
+                      {"nominal_phi_r", tr},
+                      {"nominal_phi_b", tb}});
       ++counts[phase[i]];
     }
   }
@@ -278,8 +289,8 @@ Figure phase_diagram(const Options& o, const Inputs& in) {
     if (it == points.end())
       continue;
     data += datablock(st.phase, it->second);
-    plot += std::string(first ? "" : ", ") + "$" + st.phase + " u 1:2 w p " + st.style +
-            " title " + quoted(st.label);
+    plot += std::string(first ? "" : ", ") + "$" + st.phase + " u 1:2 w p " + st.style + " title " +
+            quoted(st.label);
     first = false;
   }
   for (const auto& [phase, pts] : points) {
@@ -393,12 +404,12 @@ Figure snapshots(const Options& o, const Inputs& in) {
         cairo_stroke(cr);
       }
     }
-    const std::string key = std::string("(") + letter + ") " +
-                            state_label(s.target_phi_r(), s.target_phi_b(), true) + ", L = " +
-                            sig(s.box_L, 3) + (s.boundary != "none" ? ", " + s.boundary : "");
+    const std::string key =
+        std::string("(") + letter + ") " + state_label(s.target_phi_r(), s.target_phi_b(), true) +
+        ", L = " + sig(s.box_L, 3) + (s.boundary != "none" ? ", " + s.boundary : "");
     fig.summary.add(key, std::to_string(s.rods) + " rods, " + std::to_string(s.beads) +
-                             " beads, t = " + sig(t.times()[frame], 3) + " s, P = " +
-                             sig(s.final_polar_order, 2) +
+                             " beads, t = " + sig(t.times()[frame], 3) +
+                             " s, P = " + sig(s.final_polar_order, 2) +
                              (phase != phases.end() ? ", rb-phase: " + phase->second : ""));
     panels.push_back({{"letter", std::string(1, letter)},
                       {"phi_r", s.phi_r},
@@ -429,9 +440,7 @@ Figure snapshots(const Options& o, const Inputs& in) {
 // Fig. 3a-b: P vs Phi_b
 
 Figure order_vs_beads(const Options& o, const Inputs& in) {
-  const auto rs = in.of("order");
-  if (rs.empty())
-    throw bad("order-vs-beads", "needs rb-order results");
+  const auto rs = some(in, "order", "order-vs-beads");
   struct Curve {
     double key = 0;
     std::string label;
@@ -481,16 +490,15 @@ Figure order_vs_beads(const Options& o, const Inputs& in) {
     all.emplace_back(c.phi_b, c.p);
     data += datablock("P" + std::to_string(i), {c.phi_b, c.p, c.error});
     plot += std::string(i ? ", " : "") + "$P" + std::to_string(i) +
-            " u 1:2:3 w yerrorlines pt 7 lt " + std::to_string(i + 1) + " title " +
-            quoted(c.label);
+            " u 1:2:3 w yerrorlines pt 7 lt " + std::to_string(i + 1) + " title " + quoted(c.label);
     std::string v;
     for (std::size_t k = 0; k < c.phi_b.size(); ++k)
       v += (k ? "; " : "") + with_error(c.p[k], c.error[k]) + " at " + fixed(c.phi_b[k], 3);
     const std::string md =
         o.series == "L" ? "L = " + sig(c.key, 3) + " l" : "Phi_r = " + fixed(c.key, 3);
     fig.summary.add("P vs Phi_b, " + md, v);
-    values.push_back({{"label", md}, {"key", c.key}, {"phi_b", c.phi_b}, {"P", c.p},
-                      {"P_error", c.error}});
+    values.push_back(
+        {{"label", md}, {"key", c.key}, {"phi_b", c.phi_b}, {"P", c.p}, {"P_error", c.error}});
   }
   fig.summary.values["curves"] = values;
   const Anchor z = anchor(all);
@@ -512,9 +520,7 @@ Figure order_vs_beads(const Options& o, const Inputs& in) {
 // Fig. 3c: G(r)
 
 Figure polar_correlation(const Options& o, const Inputs& in) {
-  const auto rs = in.of("polar-correlation");
-  if (rs.empty())
-    throw bad("polar-correlation", "needs rb-polar-correlation results");
+  const auto rs = some(in, "polar-correlation", "polar-correlation");
   struct Curve {
     double phi_r = 0, phi_b = 0, length = 0;
     std::vector<double> r, g, e;
@@ -550,8 +556,8 @@ Figure polar_correlation(const Options& o, const Inputs& in) {
   });
   Figure fig;
   std::string data, plot = "plot ";
-  const bool in_l = std::all_of(curves.begin(), curves.end(),
-                                [](const Curve& c) { return c.length > 0; });
+  const bool in_l =
+      std::all_of(curves.begin(), curves.end(), [](const Curve& c) { return c.length > 0; });
   json values = json::array();
   std::vector<Series> all;
   for (std::size_t i = 0; i < curves.size(); ++i) {
@@ -597,9 +603,7 @@ struct Band {
 };
 
 Figure bands(const Options& o, const Inputs& in) {
-  const auto rs = in.of("band-profile");
-  if (rs.empty())
-    throw bad("bands", "needs rb-band-profile results");
+  const auto rs = some(in, "band-profile", "bands");
   std::vector<Band> all;
   for (const Result* r : rs) {
     Band b;
@@ -628,8 +632,7 @@ Figure bands(const Options& o, const Inputs& in) {
   const auto nearest = [&](const std::vector<double>& target) -> const Band& {
     return *std::min_element(all.begin(), all.end(), [&](const Band& a, const Band& b) {
       const auto d = [&](const Band& x) {
-        return std::hypot(x.state->target_phi_r() - target[0],
-                          x.state->target_phi_b() - target[1]);
+        return std::hypot(x.state->target_phi_r() - target[0], x.state->target_phi_b() - target[1]);
       };
       return d(a) < d(b);
     });
@@ -653,8 +656,8 @@ Figure bands(const Options& o, const Inputs& in) {
   Figure fig;
   std::string data;
   data += datablock("A", {a.x, a.phi_r_scaled, a.p_par, a.p_perp});
-  data += datablock("B", {bc.x, bc.phi_r_scaled, bc.phi_b_scaled, bc.p_par, bc.p_perp, bc.v_par,
-                          bc.v_perp});
+  data += datablock(
+      "B", {bc.x, bc.phi_r_scaled, bc.phi_b_scaled, bc.p_par, bc.p_perp, bc.v_par, bc.v_perp});
   const auto family = [&](const std::vector<const Band*>& f, const std::string& prefix,
                           bool by_rods, std::string& profiles, std::string& speeds) {
     std::vector<double> key, vb, vbe, vr, vre;
@@ -692,8 +695,8 @@ Figure bands(const Options& o, const Inputs& in) {
                zc = anchor({{bc.x, bc.p_par}, {bc.x, bc.v_par}});
   data += za.block + zb.block + zc.block;
   std::string body = data + multiplot(o, 2, 4) + "set grid\nset key top left font ',9'\n" + xl;
-  body += "set title " + quoted("(a) " + state_label(a.state->target_phi_r(),
-                                                     a.state->target_phi_b())) +
+  body += "set title " +
+          quoted("(a) " + state_label(a.state->target_phi_r(), a.state->target_phi_b())) +
           "\nset ylabel 'φ_r / max, P'\n"
           "plot $A u 1:2 w l lw 2 title 'φ_r/max', $A u 1:3 w l title 'P_x', $A u 1:4 w l "
           "title 'P_y'" +
@@ -717,12 +720,11 @@ Figure bands(const Options& o, const Inputs& in) {
           quoted("(g) speeds at Φ_r = " + fixed(o.band_rods, 2)) + "\n" + g_plot + "\n";
   json values = json::array();
   for (const Band& b : all) {
-    fig.summary.add(
-        "band, " + state_label(b.state->target_phi_r(), b.state->target_phi_b(), true),
-        "v_band = " + with_error(b.v_band, b.v_band_error) + " mm/s, v_r = " +
-            with_error(b.v_r, b.v_r_error) + " mm/s, width = " + sig(b.width, 3) +
-            " l, axis " + b.axis + ", mode ratio " + sig(b.mode_ratio, 3) +
-            (b.mode_ratio < 2 ? " (weak: no clear band)" : ""));
+    fig.summary.add("band, " + state_label(b.state->target_phi_r(), b.state->target_phi_b(), true),
+                    "v_band = " + with_error(b.v_band, b.v_band_error) + " mm/s, v_r = " +
+                        with_error(b.v_r, b.v_r_error) + " mm/s, width = " + sig(b.width, 3) +
+                        " l, axis " + b.axis + ", mode ratio " + sig(b.mode_ratio, 3) +
+                        (b.mode_ratio < 2 ? " (weak: no clear band)" : ""));
     values.push_back({{"phi_r", b.state->phi_r},
                       {"phi_b", b.state->phi_b},
                       {"v_band", b.v_band},
@@ -789,9 +791,9 @@ std::string theta_text(double theta) {
 
 void flock_summary(const Result& r, Figure& fig) {
   const auto p = r.doubles("/runs/polar_order"), rods = r.doubles("/runs/rods");
-  fig.summary.add("runs averaged, their P and rod count",
-                  std::to_string(p.size()) + " run(s), P = " + sig(mean(p), 3) + ", " +
-                      sig(mean(rods), 4) + " rods");
+  fig.summary.add("runs averaged, their P and rod count", std::to_string(p.size()) +
+                                                              " run(s), P = " + sig(mean(p), 3) +
+                                                              ", " + sig(mean(rods), 4) + " rods");
 }
 
 Figure sound_spectra(const Options& o, const Inputs& in) {
@@ -807,8 +809,8 @@ Figure sound_spectra(const Options& o, const Inputs& in) {
   for (std::size_t d = 0; d < dirs.size(); ++d) {
     const Direction& x = dirs[d];
     if (x.k.empty() || x.nomega != omega.size())
-      throw bad("sound-spectra", r.path() + ": direction " + std::to_string(d) +
-                                     " has no spectra matching /omega");
+      throw bad("sound-spectra",
+                r.path() + ": direction " + std::to_string(d) + " has no spectra matching /omega");
     std::size_t j = 0;
     for (std::size_t i = 1; i < x.k.size(); ++i)
       if (std::abs(x.k[i] - target) < std::abs(x.k[j] - target))
@@ -839,7 +841,9 @@ Figure sound_spectra(const Options& o, const Inputs& in) {
     fig.summary.add("alpha (S0 ~ q^-alpha), " + theta_text(x.theta) +
                         " (paper: 2 at 0°, 1.25 at 90°)",
                     with_error(x.alpha, x.alpha_error));
-    values.push_back({{"theta", x.theta}, {"alpha", x.alpha}, {"alpha_error", x.alpha_error},
+    values.push_back({{"theta", x.theta},
+                      {"alpha", x.alpha},
+                      {"alpha_error", x.alpha_error},
                       {"k_panel_a", x.k[j]}});
   }
   flock_summary(r, fig);
@@ -877,7 +881,8 @@ Figure sound_spectra(const Options& o, const Inputs& in) {
   if (!map.empty())
     body += "set title '(b) log_{10} S_0(q), lab frame'\nset xlabel 'm (q_x L / 2π)'\n"
             "set ylabel 'n (q_y L / 2π)'\nset size ratio -1\nset palette rgb 33,13,10\n" +
-            cb(map_finite) + "plot $M u 1:2:3 w image notitle\nset size noratio\nset cbrange [*:*]\n";
+            cb(map_finite) +
+            "plot $M u 1:2:3 w image notitle\nset size noratio\nset cbrange [*:*]\n";
   else
     body += "set multiplot next\n";
   body += "set palette rgb 33,13,10\n";
@@ -931,7 +936,9 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
     polar = "set title '(d) v_s(θ) = ω_p/q at the polar k (mm/s)'\nunset xlabel\nunset ylabel\n"
             "set polar\nset angles radians\nset size square\nunset xtics\nunset ytics\n"
             "set border 0\nset raxis\nset rtics\nset grid polar\n"
-            "plot $V u 1:2 w p pt 7 title 'v_s'" + zv.clause + "\nunset polar\nset size nosquare\nset border\n"
+            "plot $V u 1:2 w p pt 7 title 'v_s'" +
+            zv.clause +
+            "\nunset polar\nset size nosquare\nset border\n"
             "set xtics\nset ytics\nunset raxis\nunset rtics\nset grid nopolar\n";
     const auto at = [&](double target) {
       std::size_t best = 0;
@@ -953,8 +960,9 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
   flock_summary(r, fig);
   body = data + multiplot(o, 2, 4) + "set grid\nset key top left font ',9'\n";
   for (std::size_t d = 0; d < nd; ++d)
-    body += "set title " + quoted("(" + std::string(1, static_cast<char>('a' + d)) + ") ω_p, " +
-                                  theta_text(dirs[d].theta)) +
+    body += "set title " +
+            quoted("(" + std::string(1, static_cast<char>('a' + d)) + ") ω_p, " +
+                   theta_text(dirs[d].theta)) +
             "\nset xlabel 'q (mm^{-1})'\nset ylabel 'ω_p (rad/s)'\nplot $W" + std::to_string(d) +
             " u 1:2 w lp pt 7 title 'along +q', $W" + std::to_string(d) +
             " u 1:3 w lp pt 5 title 'along −q'" + z_omega[d].clause + "\n";
@@ -967,10 +975,9 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
     body += "set title " + quoted("peak widths Δω, " + theta_text(x.theta)) +
             "\nset logscale xy\nset xlabel 'q (mm^{-1})'\nset ylabel 'Δω (rad/s)'\nplot $W" +
             std::to_string(d) + " u 1:4 w p pt 7 title " +
-            quoted("+q: β = " + with_error(x.beta_f, x.beta_f_error)) + ", $W" +
-            std::to_string(d) + " u 1:5 w p pt 5 title " +
-            quoted("−q: β = " + with_error(x.beta_b, x.beta_b_error)) + z_width[d].clause +
-            "\nunset logscale\n";
+            quoted("+q: β = " + with_error(x.beta_f, x.beta_f_error)) + ", $W" + std::to_string(d) +
+            " u 1:5 w p pt 5 title " + quoted("−q: β = " + with_error(x.beta_b, x.beta_b_error)) +
+            z_width[d].clause + "\nunset logscale\n";
   }
   fig.caption = "Fig. 7: peak positions omega_p(q), widths and the polar plot of v_s(theta)";
   fig.png = render(o, body, 1900, 900, fig);
@@ -981,9 +988,7 @@ Figure sound_dispersion(const Options& o, const Inputs& in) {
 // Fig. 8a: giant number fluctuations
 
 Figure number_fluctuations(const Options& o, const Inputs& in) {
-  const auto rs = in.of("number-fluctuations");
-  if (rs.empty())
-    throw bad("number-fluctuations", "needs rb-number-fluctuations results");
+  const auto rs = some(in, "number-fluctuations", "number-fluctuations");
   const auto phases = phase_labels(in);
   Figure fig;
   std::string data, plot = "plot ";
@@ -1025,8 +1030,8 @@ Figure number_fluctuations(const Options& o, const Inputs& in) {
                      "set xlabel '<N>'\nset ylabel 'ΔN / <N>^{1/2}'\nset logscale xy\n"
                      "set key top left font ',9'\nset grid\n" +
                      plot + "\n";
-  fig.caption = "Fig. 8a: Delta N / sqrt(<N>) versus <N> for " + std::to_string(rs.size()) +
-                " states";
+  fig.caption =
+      "Fig. 8a: Delta N / sqrt(<N>) versus <N> for " + std::to_string(rs.size()) + " states";
   fig.png = render(o, body, 900, 640, fig);
   return fig;
 }
@@ -1109,9 +1114,7 @@ Figure density_autocorr(const Options& o, const Inputs& in) {
 // Fig. 12: P(t) from the aligned start
 
 Figure order_time(const Options& o, const Inputs& in) {
-  const auto rs = in.of("order");
-  if (rs.empty())
-    throw bad("order-time", "needs rb-order results");
+  const auto rs = some(in, "order", "order-time");
   Figure fig;
   std::string data, plot = "plot ";
   json values = json::array();
@@ -1124,13 +1127,13 @@ Figure order_time(const Options& o, const Inputs& in) {
       if (t.empty())
         continue;
       const State* s = in.state(r->text(g, "input"));
-      const std::string label =
-          (s ? state_label(s->target_phi_r(), s->target_phi_b()) + ", seed " +
-                   std::to_string(s->seed)
-             : "run " + std::to_string(i));
+      const std::string label = (s ? state_label(s->target_phi_r(), s->target_phi_b()) + ", seed " +
+                                         std::to_string(s->seed)
+                                   : "run " + std::to_string(i));
       const std::string md =
           s ? state_label(s->target_phi_r(), s->target_phi_b(), true) + ", seed " +
-                  std::to_string(s->seed) + (s->initial != "random" ? std::string(", ") + s->initial : std::string())
+                  std::to_string(s->seed) +
+                  (s->initial != "random" ? std::string(", ") + s->initial : std::string())
             : label;
       data += datablock("P" + std::to_string(i), {t, p});
       all.emplace_back(t, p);
