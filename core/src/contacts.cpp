@@ -9,9 +9,6 @@
 namespace rodbead {
 namespace {
 
-constexpr double kBoundMargin = 1 + 1e-9; // relative, on every closing-speed bound
-constexpr double kRoundoff = 1e-12;       // mm per step: round-off of unwrapped positions
-
 Material plate_material(const Model& m, const Spheres& s, std::size_t i) {
   return s.is_rod_sphere(i) ? m.rod_plate : m.bead_wall;
 }

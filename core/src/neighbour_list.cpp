@@ -7,10 +7,6 @@
 namespace rodbead {
 namespace {
 
-// Relative margin on every speed bound: the bounds are exact in exact arithmetic, and round-off
-// in the positions' updates is of order 1e-16 relative.
-constexpr double kBoundMargin = 1 + 1e-9;
-
 double wrap(double x, double box) {
   return x - box * std::floor(x / box);
 }

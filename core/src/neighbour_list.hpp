@@ -90,6 +90,11 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
 void touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
                 double speed_change, double jump, std::int64_t now);
 
+// Relative margin on every speed and move bound (the bounds are exact in exact arithmetic; the
+// positions' updates round at 1e-16 relative), and the round-off of unwrapped positions per step.
+inline constexpr double kBoundMargin = 1 + 1e-9;
+inline constexpr double kRoundoff = 1e-12; // mm
+
 // Length of a horizontal vector, for the bounds (std::hypot's care for overflow is not needed
 // here and costs a library call; the bounds' 1e-9 margin covers the difference in rounding).
 inline double planar_length(double x, double y) {

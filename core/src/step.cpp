@@ -122,7 +122,7 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
     touch_body(s, ws.spheres, ws.neighbours, t.body, speed_change, d.norm() + turn, s.step);
     ws.is_touched[t.body] = 0;
   }
-  ws.neighbours.drift += moved * (1 + 1e-9);
+  ws.neighbours.drift += moved * kBoundMargin;
 }
 
 // Stages 6-8: impulses, noise, overlap projection, and their diagnostics.
