@@ -47,32 +47,48 @@ inline double pair_distance2(const Spheres& s, const SpherePair& p, double& dx, 
 }
 
 // Tests pair `index` at step `now`: records a contact if it overlaps, keeps the test (step, gap,
-// closing per step) in the list; returns the steps until its next test.
+// closing per step) in the list; returns the steps until its next test. The closing is a bound
+// on how fast the centre distance |r| can shrink while both bodies fly freely: r = r0 + (v_a -
+// v_b) t plus the spheres' turns about their bodies' centres, at most (swing_a + swing_b) t, and
+// |r0 + v t| >= |r0| + (r0 . v / |r0|) t since the norm is convex. So only the radial part of
+// the bodies' relative velocity counts, and a separating pair of beads cannot close at all.
 std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, std::int32_t index,
                        std::int64_t now, std::vector<Contact>& out) {
   const SpherePair& p = list.pairs[index];
   double dx, dy, dz;
   const double d2 = pair_distance2(s, p, dx, dy, dz);
-  const double closing = ((s.body_velocity(p.first) - s.body_velocity(p.second)).norm() +
-                          s.swing(p.first) + s.swing(p.second)) *
-                             m.dt * kBoundMargin +
-                         kRoundoff;
   list.pair_tested[index] = now;
-  list.pair_closing[index] = closing;
   if (d2 < p.reach * p.reach) {
     out.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
     list.pair_gap[index] = -1;
+    list.pair_closing[index] = 0;
     return 1;
   }
-  const double gap = std::sqrt(d2) - p.reach;
+  const double d = std::sqrt(d2);
+  const Vec3 v = s.body_velocity(p.first) - s.body_velocity(p.second);
+  const double approach = -(dx * v.x() + dy * v.y() + dz * v.z()) / d;
+  const double closing =
+      (std::max(approach, 0.0) + s.swing(p.first) + s.swing(p.second)) * m.dt * kBoundMargin +
+      kRoundoff;
+  list.pair_closing[index] = closing;
+  const double gap = d - p.reach;
   list.pair_gap[index] = gap;
   return steps_to_close(gap, closing);
 }
 
 struct WallBounds {
   double base_z, lid_z;
-  double vertical_extra; // mm/s: the plates' peak speed plus gravity's gain over the horizon
+  double plate_velocity; // the plates' vertical velocity now (mm/s)
+  double plate_accel;    // the largest |acceleration| of the plates (mm/s^2)
+  double gravity;        // mm/s^2
 };
+
+// Steps until a plate gap g >= 0 can close, from g(t) >= g + rate t - accel t^2 / 2 (mm/s and
+// mm/s^2, rate > 0 opening), with the bounds' margins and the positions' round-off per step.
+std::int64_t plate_wait(const Model& m, double gap, double rate, double accel) {
+  const double rate_per_step = (rate - std::abs(rate) * (kBoundMargin - 1)) * m.dt - kRoundoff;
+  return steps_to_reach(gap, rate_per_step, std::max(accel, 0.0) * m.dt * m.dt * kBoundMargin);
+}
 
 // Tests sphere i against the base, the lid and the lateral wall the scene has; returns the steps
 // until its next test.
@@ -94,10 +110,20 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
                    above, plate_material(m, s, i), Vec3::Zero()});
     touching = true;
   }
+  // A touching sphere is tested again at the next step. Otherwise, below: g'' = -gravity -
+  // (plate acceleration) - (sphere's about its centre); above, the lid accelerates the same way
+  // and gravity opens the gap. The sphere's vertical velocity u and the plates' velocity enter
+  // with their signs.
+  std::int64_t wait = 1;
+  if (!touching) {
+    const double u = s.vertical_velocity(i), wobble = s.wobble(i);
+    wait = plate_wait(m, below, u - w.plate_velocity, w.gravity + w.plate_accel + wobble);
+    if (m.lid)
+      wait = std::min(
+          wait, plate_wait(m, above, w.plate_velocity - u, w.plate_accel - w.gravity + wobble));
+  }
   const Vec3& v = s.body_velocity(i);
   const double swing = s.swing(i);
-  const double vertical = (std::abs(v.z()) + swing + w.vertical_extra) * m.dt * kBoundMargin;
-  std::int64_t wait = steps_to_close(std::min(below, above), vertical + kRoundoff);
   if (!m.periodic()) {
     const double mid = 0.5 * m.box_length;
     const double rx = c[0] - mid, ry = c[1] - mid, rho = std::hypot(rx, ry);
@@ -198,8 +224,8 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   contacts.clear();
   counts.pair_checks += list.pair_schedule.for_due(
       now, [&](std::int32_t p) { return test_pair(m, s, list, p, now, contacts); });
-  const double horizon = double(TimingWheel::kHorizon) * m.dt;
-  const WallBounds w{base_z, lid_z, m.amplitude * m.omega() + std::abs(m.gravity) * horizon};
+  const WallBounds w{base_z, lid_z, m.base_velocity(double(now) * m.dt),
+                     m.amplitude * m.omega() * m.omega(), m.gravity};
   const std::size_t pairs = contacts.size();
   const std::uint64_t tested = list.wall_schedule.for_due(
       now, [&](std::int32_t i) { return test_walls(m, s, std::size_t(i), w, contacts); });

@@ -5,6 +5,7 @@
 // Items due more than kFine steps ahead are filed under the multiple of kCoarse at or before
 // their step (tested a little early, never late): filing then writes to a few dozen slots
 // whose ends stay in cache, instead of scattering over all of them.
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -70,6 +71,18 @@ private:
 inline std::int64_t steps_to_close(double gap, double closing) {
   const double steps = gap / closing;
   return steps >= double(TimingWheel::kHorizon) ? TimingWheel::kHorizon : std::int64_t(steps);
+}
+
+// Steps until a gap g(n) >= gap + rate n - accel n^2 / 2 can reach zero (gap >= 0, accel >= 0;
+// rate > 0 opens the gap; per step and per step squared): the floor of the bound's positive root,
+// written so that neither branch subtracts nearly equal numbers.
+inline std::int64_t steps_to_reach(double gap, double rate, double accel) {
+  if (!(gap > 0))
+    return 0;
+  const double root = std::sqrt(rate * rate + 2 * accel * gap);
+  if (rate > 0)
+    return accel > 0 ? steps_to_close(rate + root, accel) : TimingWheel::kHorizon;
+  return steps_to_close(2 * gap, root - rate);
 }
 
 } // namespace rodbead

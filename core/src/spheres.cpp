@@ -16,8 +16,11 @@ void init_spheres(const Model& model, Spheres& spheres) {
   spheres.rod_centre.assign(spheres.rod_spheres, SphereCentre{0, 0, 0, 0});
   spheres.rod_swing.assign(spheres.rod_spheres, 0.0);
   spheres.rod_offset.resize(per_rod);
+  spheres.rod_signed_offset.assign(model.rod.offset.begin(), model.rod.offset.begin() + per_rod);
   for (std::size_t k = 0; k < per_rod; ++k)
     spheres.rod_offset[k] = std::abs(model.rod.offset[k]);
+  spheres.rod_spin.assign(model.rod_count, 0.0);
+  spheres.rod_axis_rate_z.assign(model.rod_count, 0.0);
   spheres.rod_reach = 0;
   for (double offset : spheres.rod_offset)
     spheres.rod_reach = std::max(spheres.rod_reach, offset);
@@ -41,19 +44,28 @@ void init_spheres(const Model& model, Spheres& spheres) {
   }
 }
 
-void update_spheres(const Model& model, const State& state, Spheres& spheres) {
+void update_spheres(const Model&, const State& state, Spheres& spheres) {
   const std::size_t per_rod = spheres.per_rod;
+  // Local restrict views: the stores into the sphere records cannot alias the offsets, so the
+  // compiler keeps them in registers across the rods.
+  const double* __restrict offset = spheres.rod_signed_offset.data();
+  const double* __restrict reach = spheres.rod_offset.data();
+  SphereCentre* __restrict centre = spheres.rod_centre.data();
+  double* __restrict swing = spheres.rod_swing.data();
   for (std::size_t r = 0; r < state.rods.size(); ++r) {
     const Vec3& c = state.rods.position[r];
     const Vec3& a = state.rods.axis[r];
-    const double spin = state.rods.angular_velocity[r].norm();
-    for (std::size_t k = 0; k < per_rod; ++k) {
-      const double s = model.rod.offset[k];
-      SphereCentre& sphere = spheres.rod_centre[r * per_rod + k];
-      sphere.x = c.x() + s * a.x();
-      sphere.y = c.y() + s * a.y();
-      sphere.z = c.z() + s * a.z();
-      spheres.rod_swing[r * per_rod + k] = spin * spheres.rod_offset[k];
+    const Vec3& w = state.rods.angular_velocity[r];
+    const double spin = w.norm();
+    spheres.rod_spin[r] = spin;
+    spheres.rod_axis_rate_z[r] = w.x() * a.y() - w.y() * a.x();
+    const double cx = c.x(), cy = c.y(), cz = c.z(), ax = a.x(), ay = a.y(), az = a.z();
+    for (std::size_t k = 0; k < per_rod; ++k, ++centre, ++swing) {
+      const double s = offset[k];
+      centre->x = cx + s * ax;
+      centre->y = cy + s * ay;
+      centre->z = cz + s * az;
+      *swing = spin * reach[k];
     }
   }
   spheres.bead_position = state.beads.position.data();

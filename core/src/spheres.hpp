@@ -9,7 +9,10 @@
 // Besides positions, the schedules of the narrow phase need a bound on how fast each sphere can
 // move while its body flies freely: the body's velocity plus, for a rod's sphere, its `swing`
 // |omega| |s_k| (s_k its offset along the axis). |omega| is constant in torque-free flight of a
-// symmetric top, so the bound holds until the body's next contact.
+// symmetric top, so the bound holds until the body's next contact. The wall schedules also use a
+// sphere's signed vertical velocity v_z + s_k (omega x a)_z and a bound on its vertical
+// acceleration relative to its body's centre, |s_k| |omega|^2 (|d^2 a / dt^2| <= |omega|^2 for
+// a symmetric top with I_axis <= I_perp).
 #include <cstdint>
 #include <vector>
 
@@ -23,15 +26,18 @@ struct alignas(32) SphereCentre {
 };
 
 struct Spheres {
-  std::size_t rod_spheres = 0;          // Nr * K
-  std::size_t per_rod = 0;              // K
-  std::size_t count = 0;                // Nr * K + Nb
-  std::size_t rod_count = 0;            // Nr
-  std::vector<SphereCentre> rod_centre; // rods' spheres (mm, unwrapped)
-  std::vector<double> rod_swing;        // |omega| |s_k| of each rod sphere (mm/s)
-  std::vector<double> rod_offset;       // |s_k| of each of the K spheres (mm)
-  double rod_reach = 0;                 // the largest |s_k| (mm)
-  const Vec3* bead_position = nullptr;  // the State's bead positions (set by update_spheres)
+  std::size_t rod_spheres = 0;           // Nr * K
+  std::size_t per_rod = 0;               // K
+  std::size_t count = 0;                 // Nr * K + Nb
+  std::size_t rod_count = 0;             // Nr
+  std::vector<SphereCentre> rod_centre;  // rods' spheres (mm, unwrapped)
+  std::vector<double> rod_swing;         // |omega| |s_k| of each rod sphere (mm/s)
+  std::vector<double> rod_offset;        // |s_k| of each of the K spheres (mm)
+  std::vector<double> rod_signed_offset; // s_k of each of the K spheres (mm)
+  std::vector<double> rod_spin;          // |omega| of each rod (1/s)
+  std::vector<double> rod_axis_rate_z;   // (omega x a)_z of each rod (1/s)
+  double rod_reach = 0;                  // the largest |s_k| (mm)
+  const Vec3* bead_position = nullptr;   // the State's bead positions (set by update_spheres)
   const Vec3* bead_velocity = nullptr;
   const Vec3* rod_velocity = nullptr;
   double bead_radius = 0;
@@ -56,6 +62,17 @@ struct Spheres {
     return is_rod_sphere(i) ? rod_velocity[body_of[i]] : bead_velocity[i - rod_spheres];
   }
   double swing(std::size_t i) const { return is_rod_sphere(i) ? rod_swing[i] : 0.0; }
+  // Vertical velocity of sphere i (mm/s) and the bound on its vertical acceleration relative to
+  // its body's centre (mm/s^2).
+  double vertical_velocity(std::size_t i) const {
+    if (!is_rod_sphere(i))
+      return bead_velocity[i - rod_spheres].z();
+    const std::size_t rod = i / per_rod;
+    return rod_velocity[rod].z() + rod_signed_offset[i % per_rod] * rod_axis_rate_z[rod];
+  }
+  double wobble(std::size_t i) const {
+    return is_rod_sphere(i) ? rod_swing[i] * rod_spin[i / per_rod] : 0.0;
+  }
 };
 
 // Sizes the arrays once (radii and owners never change).

@@ -87,11 +87,12 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   // Model::check_schedule every step also tests everything and counts the contacts the schedule
   // skipped, and the spheres that moved farther in the plane than the list's drift bound: over a
   // dense stirred mixture with rods (periodic, in a circle, in an annulus, and without a lid)
-  // there must be none, while the schedules skip most tests. (Checked to fail: closing bounds of
-  // pairs at 0.2x, plate bounds with 0.1x the plate speed and gravity terms, the drift growing at
-  // 0.3x: 16,000-270,000 misses; a pair's last test carried past a contact without the velocity
-  // change: 450-1,160. Without the projection's move it still passes: those moves, ~1e-5 mm, are
-  // far below the gaps.)
+  // there must be none, while the schedules skip most tests. (Checked to fail, misses over the
+  // four cases: the pairs' radial closing at 0.7x, 8,700-17,000; the plates' acceleration left
+  // out of the base bound, 11,600-36,000, or out of the lid's, 0-6,600; the plate's velocity
+  // left out of the base bound, 15,500-41,000; the drift growing at 0.3x, 326,000-376,000; a
+  // pair's last test carried past a contact without the velocity change, 9,900-23,000. Without
+  // the projection's move it still passes: those moves, ~1e-5 mm, are far below the gaps.)
   struct Case {
     const char* boundary;
     bool lid;
@@ -151,6 +152,65 @@ TEST(NeighbourList, WallTestFollowsAVelocityChange) {
       << "bead 0 did not meet the lid once";
   EXPECT_LE(sim.state().beads.position[0].z(), lid - r + 1e-6);
   EXPECT_EQ(sim.state().work.schedule_misses, 0u);
+}
+
+TEST(NeighbourList, WallTestFollowsARodsTurn) {
+  // A rod stands on its tail in a tall gap (7 mm, still plates, no gravity) and turns end over
+  // end about a horizontal axis. Its head sphere starts with no vertical velocity, so only the
+  // bound on its acceleration about the rod's centre, |s| |omega|^2, says it will come down: it
+  // reaches the base after about 190 of the 255 steps of a full schedule horizon. The contact
+  // must be found when it happens, with no list rebuild to test it anyway. (Checked to fail without
+  // the |s| |omega|^2 term: 12 misses, the contact never found.)
+  Model m = model_with({{"rods", {{"count", 1}}},
+                        {"gravity", 0},
+                        {"plates", {{"gap", 7.0}, {"amplitude", 0}}},
+                        {"time", {{"dt", 2e-5}}}});
+  m.check_schedule = true;
+  m.neighbour_skin = 20; // no list rebuild (which tests every wall) over the turn
+  State s = rodbead::testing::empty_state(m);
+  const double s_head = m.rod.offset.back(), r_head = m.rod.radius.back();
+  const double s_tail = m.rod.offset.front(), r_tail = m.rod.radius.front();
+  const double base = m.base_height(0);
+  // Head up; after a half turn it is 0.01 mm into the base.
+  s.rods.position[0] = Vec3(30, 30, base + s_head + r_head - 0.01);
+  s.rods.axis[0] = Vec3::UnitZ();
+  ASSERT_GT(s.rods.position[0].z() + s_tail - r_tail, base + 0.1) << "the tail starts clear";
+  const double spin = 3.0 / (200 * m.dt); // a half turn in about 210 steps
+  s.rods.angular_velocity[0] = Vec3(0, spin, 0);
+  Simulator sim(m, s);
+  int first_contact = 0;
+  for (int i = 1; i <= 255 && first_contact == 0; ++i) {
+    sim.step();
+    if (sim.state().diagnostics.contact_steps > 0)
+      first_contact = i;
+  }
+  EXPECT_GT(first_contact, 150)
+      << "the head met the base too early: the scene is not the one meant";
+  EXPECT_EQ(sim.state().work.schedule_misses, 0u);
+}
+
+TEST(NeighbourList, StepsToReachIsTheQuadraticBoundsFirstRoot) {
+  // The wait before a plate test is the floor of the first root of gap + rate n - accel n^2 / 2:
+  // at every step before it the bound is positive, and the step after it is not (the wait is
+  // not shorter than it need be). Checked by evaluating the quadratic over random gaps, rates
+  // and accelerations (per step), including a separating start (rate > 0) and no acceleration.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> gap(1e-6, 0.3), rate(-0.01, 0.01), accel(0, 2e-5);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double g = gap(rng), v = rate(rng), a = trial % 10 == 0 ? 0.0 : accel(rng);
+    const std::int64_t n = steps_to_reach(g, v, a);
+    auto bound = [&](double k) { return g + v * k - 0.5 * a * k * k; };
+    if (n >= TimingWheel::kHorizon) {
+      for (int k = 0; k <= TimingWheel::kHorizon; ++k)
+        ASSERT_GT(bound(k), 0) << g << " " << v << " " << a;
+      continue;
+    }
+    for (std::int64_t k = 0; k <= n; ++k)
+      ASSERT_GE(bound(double(k)), -1e-15) << g << " " << v << " " << a << " step " << k;
+    ASSERT_LT(bound(double(n + 1)), 0) << g << " " << v << " " << a;
+  }
+  EXPECT_EQ(steps_to_reach(0.0, 1.0, 1.0), 0);
+  EXPECT_EQ(steps_to_reach(-1.0, 1.0, 1.0), 0);
 }
 
 TEST(NeighbourList, CollisionAcrossThePeriodicBoundary) {
