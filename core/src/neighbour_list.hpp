@@ -19,20 +19,25 @@
 //    does not count as horizontal speed.
 // 2. Schedules (neighbour_schedule.hpp): in this vibrated monolayer few pairs touch in any step,
 //    so each pair is tested again only when it could touch. Between two contacts of its bodies,
-//    the relative velocity of two free bodies is constant (gravity moves both alike), so a pair
-//    with surface gap g whose bodies separate at relative speed at most
-//        c = |v_a - v_b| + swing_a + swing_b
-//    cannot touch for floor(g / (c dt)) steps. Each test keeps its step, g and c dt. When a
-//    contact changes a body's velocity by dv (and its spin by dw) and moves it by d, its pairs
-//    are not retested: the last test is carried forward in closed form, since the gap now is at
-//    least g - (steps since) c dt - |d| and from now on closes at most at
+//    the centres' relative velocity v of two free bodies is constant (gravity moves both alike),
+//    and the norm is convex, so a pair at centre distance d along the unit vector n, with surface
+//    gap g, closes at most at
+//        c = max(0, -n . v) + swing_a + swing_b
+//    (the spheres' turns about their bodies' centres add the swings) and cannot touch for
+//    floor(g / (c dt)) steps; a separating pair of beads never closes. Each test keeps its step,
+//    g and c dt. When a contact changes a body's velocity by dv (and its spin by dw) and moves it
+//    by d, its pairs are not retested: the last test is carried forward in closed form, since
+//    the gap now is at least g - (steps since) c dt - |d| and from now on closes at most at
 //    c + |dv| + |dw| (largest sphere offset) (the triangle inequality), and the pair's next test
 //    is brought forward if that says so. Its wall tests are brought forward to the next step.
-//    Sphere-wall tests (base, lid, lateral wall) are scheduled the same way with the sphere's speed
-//    bound, gravity's gain over the schedule's horizon and the plate's peak speed. A pair or wall
-//    is therefore tested in every step in which it could overlap, and the set of contacts found is
-//    exactly that of testing everything every step: results do not depend on the schedule
-//    (check_schedule in Model verifies it, and a test reads the count of misses).
+//    A sphere's plate tests use the quadratic bound g(t) >= g + u t - A t^2 / 2, with u the
+//    signed rate at which the gap opens now (the sphere's vertical velocity against the plate's)
+//    and A the largest closing acceleration: gravity, the plates' a0 (2 pi f)^2 and the sphere's
+//    |s_k| |omega|^2 about its rod's centre; the lateral wall's test is linear in the sphere's
+//    horizontal speed bound. A pair or wall is therefore tested in every step in which it could
+//    overlap, and the set of contacts found is exactly that of testing everything every step:
+//    results do not depend on the schedule (check_schedule in Model verifies it, and a test reads
+//    the count of misses).
 #include <cmath>
 #include <cstdint>
 #include <vector>
