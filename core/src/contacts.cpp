@@ -17,9 +17,8 @@ Material side_material(const Model& m, const Spheres& s, std::size_t i) {
   return s.is_rod_sphere(i) ? m.rod_boundary : m.bead_wall;
 }
 
-Contact pair_contact(const Model& m, const Spheres& s, const SpherePair& p, double dx, double dy,
-                     double dz, double d2) {
-  const double* a = s.centre(p.first);
+Contact pair_contact(const Model& m, const Spheres& s, const SpherePair& p, const Centre& a,
+                     double dx, double dy, double dz, double d2) {
   const double d = std::sqrt(d2);
   const Vec3 normal = d > 0 ? Vec3(dx / d, dy / d, dz / d) : Vec3::UnitZ();
   const double gap = d - p.reach;
@@ -35,11 +34,12 @@ Contact pair_contact(const Model& m, const Spheres& s, const SpherePair& p, doub
           Vec3(p.shift_x, p.shift_y, 0)};
 }
 
-// Centre-to-centre vector first - second of a pair and its squared length.
-inline double pair_distance2(const Spheres& s, const SpherePair& p, double& dx, double& dy,
-                             double& dz) {
-  const double* a = s.centre(p.first);
-  const double* b = s.centre(p.second);
+// Centre-to-centre vector first - second of a pair and its squared length, with the first
+// sphere's centre.
+inline double pair_distance2(const Spheres& s, const SpherePair& p, Centre& a, double& dx,
+                             double& dy, double& dz) {
+  a = s.centre(p.first);
+  const Centre b = s.centre(p.second);
   dx = a[0] - (b[0] + p.shift_x);
   dy = a[1] - (b[1] + p.shift_y);
   dz = a[2] - b[2];
@@ -55,11 +55,12 @@ inline double pair_distance2(const Spheres& s, const SpherePair& p, double& dx, 
 std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, std::int32_t index,
                        std::int64_t now, std::vector<Contact>& out) {
   const SpherePair& p = list.pairs[index];
+  Centre a;
   double dx, dy, dz;
-  const double d2 = pair_distance2(s, p, dx, dy, dz);
+  const double d2 = pair_distance2(s, p, a, dx, dy, dz);
   list.pair_tested[index] = now;
   if (d2 < p.reach * p.reach) {
-    out.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
+    out.push_back(pair_contact(m, s, p, a, dx, dy, dz, d2));
     list.pair_gap[index] = -1;
     list.pair_closing[index] = 0;
     return 1;
@@ -94,7 +95,7 @@ std::int64_t plate_wait(const Model& m, double gap, double rate, double accel) {
 // until its next test.
 std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const WallBounds& w,
                         std::vector<Contact>& out) {
-  const double* c = s.centre(i);
+  const Centre c = s.centre(i);
   const double r = s.radius(i);
   const std::int32_t id = std::int32_t(i), body = s.body(i);
   const double below = c[2] - r - w.base_z;
@@ -122,9 +123,9 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
       wait = std::min(
           wait, plate_wait(m, above, w.plate_velocity - u, w.plate_accel - w.gravity + wobble));
   }
-  const Vec3& v = s.body_velocity(i);
-  const double swing = s.swing(i);
   if (!m.periodic()) {
+    const Vec3 v = s.body_velocity(i);
+    const double swing = s.swing(i);
     const double mid = 0.5 * m.box_length;
     const double rx = c[0] - mid, ry = c[1] - mid, rho = std::hypot(rx, ry);
     const Vec3 radial = rho > 0 ? Vec3(rx / rho, ry / rho, 0) : Vec3::UnitX();
@@ -198,17 +199,18 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
                               const WallBounds& w, std::size_t found) {
   std::uint64_t misses = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const double* c = s.centre(i);
+    const Centre c = s.centre(i);
     const double moved =
         std::hypot(c[0] - list.check_anchor[2 * i], c[1] - list.check_anchor[2 * i + 1]);
     misses += moved > list.drift + kRoundoff;
   }
   std::vector<Contact> all;
   for (const SpherePair& p : list.pairs) {
+    Centre a;
     double dx, dy, dz;
-    const double d2 = pair_distance2(s, p, dx, dy, dz);
+    const double d2 = pair_distance2(s, p, a, dx, dy, dz);
     if (d2 < p.reach * p.reach)
-      all.push_back(pair_contact(m, s, p, dx, dy, dz, d2));
+      all.push_back(pair_contact(m, s, p, a, dx, dy, dz, d2));
   }
   for (std::size_t i = 0; i < s.size(); ++i)
     test_walls(m, s, i, w, all);

@@ -1,13 +1,13 @@
 #pragma once
-// Free flight between contacts: exact ballistic motion under gravity for every centre of mass,
-// and exact torque-free rotation of each rod (a symmetric top: its axis precesses about the
-// constant angular momentum L at the rate |L| / I_perp). Beads keep their angular velocity.
+// Free flight of the rods between contacts over one step: exact ballistic motion of the centre
+// of mass under gravity and exact torque-free rotation (a symmetric top: its axis precesses
+// about the constant angular momentum L at the rate |L| / I_perp). Beads are not stepped: they
+// fly in closed form from their anchors (spheres.hpp).
 #include "rodbead/model.hpp"
 #include "rodbead/state.hpp"
 
 namespace rodbead {
 
 void free_flight_rods(const Model& model, RodState& rods, double dt);
-void free_flight_beads(const Model& model, BeadState& beads, double dt);
 
 } // namespace rodbead

@@ -22,14 +22,13 @@ struct Grid {
   double origin, cell;
 };
 
-Grid make_grid(const Spheres& s, const NeighbourList& list, double reach) {
+Grid make_grid(const NeighbourList& list, double reach) {
   if (list.periodic) {
     const int n = std::max(3, int(std::floor(list.box / reach)));
     return {n, 0, list.box / n};
   }
   double lo = 0, hi = list.box;
-  for (std::size_t i = 0; i < s.size(); ++i) { // particles stay inside the lateral wall
-    const double* c = s.centre(i);
+  for (const Centre& c : list.build_centre) { // particles stay inside the lateral wall
     lo = std::min({lo, c[0], c[1]});
     hi = std::max({hi, c[0], c[1]});
   }
@@ -48,7 +47,7 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
   list.sphere_cell.resize(s.size());
   list.cell_items.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const double* c = s.centre(i);
+    const Centre& c = list.build_centre[i];
     list.sphere_cell[i] = cell_coord(c[1], g, list) * n + cell_coord(c[0], g, list);
     ++list.cell_start[list.sphere_cell[i] + 1];
   }
@@ -60,14 +59,14 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
 }
 
 void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell) {
-  const double* a = s.centre(i);
+  const Centre& a = list.build_centre[i];
   const double ra = s.radius(i);
   const std::int32_t body_i = s.body(i);
   for (int k = list.cell_start[cell]; k < list.cell_start[cell + 1]; ++k) {
     const int j = list.cell_items[k];
     if (j <= i || body_i == s.body(j))
       continue;
-    const double* b = s.centre(j);
+    const Centre& b = list.build_centre[j];
     double dx = b[0] - a[0], dy = b[1] - a[1];
     const double sx = list.periodic ? periodic_shift(dx, list.box) : 0;
     const double sy = list.periodic ? periodic_shift(dy, list.box) : 0;
@@ -158,22 +157,29 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
   if (list.built && !list.stale && list.drift <= 0.5 * list.skin)
     return false;
   double r_max = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
+  list.build_centre.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
     r_max = std::max(r_max, s.radius(i));
-  const Grid grid = make_grid(s, list, 2 * r_max + list.skin);
+    list.build_centre[i] = s.centre(i);
+  }
+  const Grid grid = make_grid(list, 2 * r_max + list.skin);
   bin_spheres(s, grid, list);
   collect_pairs(s, grid, list);
   index_pairs_by_sphere(s, list);
   list.horizontal_speed = fastest_horizontal_speed(list, state, s);
   list.check_anchor.clear();
   for (std::size_t i = 0; model.check_schedule && i < s.size(); ++i)
-    list.check_anchor.insert(list.check_anchor.end(), s.centre(i), s.centre(i) + 2);
+    list.check_anchor.insert(list.check_anchor.end(), list.build_centre[i].c,
+                             list.build_centre[i].c + 2);
   list.drift = 0;
   list.pair_tested.assign(list.pairs.size(), now);
   list.pair_gap.assign(list.pairs.size(), -1.0); // each pair is tested at `now` before any use
   list.pair_closing.assign(list.pairs.size(), 0.0);
   list.pair_schedule.reset(list.pairs.size(), now);
-  list.wall_schedule.reset(s.size(), now);
+  // The walls' schedules do not depend on the list: they carry over a rebuild that the drift
+  // asks for, and start anew only when the State was changed from outside.
+  if (!list.built || list.stale)
+    list.wall_schedule.reset(s.size(), now);
   list.built = true;
   list.stale = false;
   return true;

@@ -59,7 +59,9 @@ struct NeighbourList {
   bool periodic = true;
   std::vector<SpherePair> pairs;
   std::vector<std::int32_t> pair_start, pair_index; // sphere -> its pairs (CSR)
-  // Cell list scratch (kept between builds to avoid reallocation).
+  // Build scratch (kept between builds to avoid reallocation): every sphere's centre at the
+  // build, and the cell list.
+  std::vector<Centre> build_centre;
   std::vector<std::int32_t> cell_start, cell_items, sphere_cell, cell_fill;
   bool built = false;
   bool stale = false; // the State was changed from outside: rebuild before the next step
@@ -84,7 +86,8 @@ struct NeighbourList {
 
 void init_neighbour_list(const Model& model, NeighbourList& list);
 // Adds this step's flight to the drift bound and rebuilds the Verlet list when the bound passes
-// half the skin (or when stale); a rebuild schedules every pair and wall test for step `now`.
+// half the skin (or when stale); a rebuild schedules every pair test for step `now`, and every
+// wall test too when stale or at the first build.
 // Returns true when it rebuilt.
 bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& spheres,
                             NeighbourList& list, std::int64_t now);

@@ -66,6 +66,7 @@ RunSummary run_simulation(const Model& m, const RunOptions& options) {
   while (frames < total) {
     for (std::int64_t k = 0; k < m.steps_per_frame; ++k)
       sim.step();
+    sim.synchronise();
     sim.check_health();
     writer->append(sim.state());
     sim.reset_diagnostics();

@@ -6,13 +6,17 @@
 
 namespace rodbead {
 
-void init_spheres(const Model& model, Spheres& spheres) {
+void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
   const std::size_t per_rod = model.rod_count ? model.rod.radius.size() : 0;
   spheres.per_rod = per_rod;
   spheres.rod_count = model.rod_count;
   spheres.rod_spheres = model.rod_count * per_rod;
   spheres.count = spheres.rod_spheres + model.bead_count;
   spheres.bead_radius = model.bead_radius;
+  spheres.bead_anchor.assign(model.bead_count, start);
+  spheres.now = start;
+  spheres.dt = model.dt;
+  spheres.gravity = model.gravity;
   spheres.rod_centre.assign(spheres.rod_spheres, SphereCentre{0, 0, 0, 0});
   spheres.rod_swing.assign(spheres.rod_spheres, 0.0);
   spheres.rod_offset.resize(per_rod);
@@ -71,6 +75,21 @@ void update_spheres(const Model&, const State& state, Spheres& spheres) {
   spheres.bead_position = state.beads.position.data();
   spheres.bead_velocity = state.beads.velocity.data();
   spheres.rod_velocity = state.rods.velocity.data();
+  spheres.now = state.step;
+}
+
+void bring_bead_forward(Spheres& spheres, State& state, std::size_t b) {
+  const Centre c = spheres.centre(spheres.rod_spheres + b);
+  const double tau = spheres.flight_time(b);
+  state.beads.position[b] = Vec3(c[0], c[1], c[2]);
+  state.beads.velocity[b].z() -= spheres.gravity * tau;
+  spheres.bead_anchor[b] = spheres.now;
+}
+
+void bring_beads_forward(Spheres& spheres, State& state) {
+  for (std::size_t b = 0; b < state.beads.size(); ++b)
+    bring_bead_forward(spheres, state, b);
+  state.work.bead_flights += state.beads.size();
 }
 
 } // namespace rodbead

@@ -2,9 +2,19 @@
 // The constituent spheres of every body, as the broad and narrow phases see them: rods' spheres
 // first (rod r owns spheres r*K .. r*K+K-1, K spheres per rod), then one sphere per bead.
 // Rods' sphere centres are rebuilt from the rod poses at each step into 32-byte records (centre
-// and radius share a cache line); a bead's sphere is the bead itself, read in place from the
-// State, so the spheres stage does no work per bead. Positions are unwrapped (periodic images are
-// handled by the neighbour list's shifts), so a sphere's coordinates are continuous in time.
+// and radius share a cache line); a bead's sphere is the bead itself, read from the State.
+// Positions are unwrapped (periodic images are handled by the neighbour list's shifts), so a
+// sphere's coordinates are continuous in time.
+//
+// Ballistic beads: no step moves every bead. A bead between contacts flies on a parabola, so the
+// State keeps each bead's position x0 and velocity v0 at its anchor step (the start, its last
+// contact, or the last frame), and its centre and velocity at step `now` are evaluated when a
+// test needs them:
+//     x = x0 + v0 tau - (g tau^2 / 2) e_z,   v = v0 - g tau e_z,   tau = (now - anchor) dt.
+// A bead that takes part in a contact is brought forward (its State set to these values, its
+// anchor to now) before the solver sees it; Simulator::synchronise brings all of them forward.
+// In exact arithmetic this is the stepped free flight; in floating point it rounds once per
+// flight instead of once per step. A bead's angular velocity does not change in flight.
 //
 // Besides positions, the schedules of the narrow phase need a bound on how fast each sphere can
 // move while its body flies freely: the body's velocity plus, for a rod's sphere, its `swing`
@@ -25,6 +35,12 @@ struct alignas(32) SphereCentre {
   double x, y, z, radius;
 };
 
+// A sphere's centre now (mm), as the tests read it: c[0], c[1], c[2].
+struct Centre {
+  double c[3];
+  double operator[](int k) const { return c[k]; }
+};
+
 struct Spheres {
   std::size_t rod_spheres = 0;           // Nr * K
   std::size_t per_rod = 0;               // K
@@ -37,8 +53,11 @@ struct Spheres {
   std::vector<double> rod_spin;          // |omega| of each rod (1/s)
   std::vector<double> rod_axis_rate_z;   // (omega x a)_z of each rod (1/s)
   double rod_reach = 0;                  // the largest |s_k| (mm)
-  const Vec3* bead_position = nullptr;   // the State's bead positions (set by update_spheres)
-  const Vec3* bead_velocity = nullptr;
+  const Vec3* bead_position = nullptr;   // the State's bead positions at their anchors
+  const Vec3* bead_velocity = nullptr;   // and velocities (set by update_spheres)
+  std::vector<std::int64_t> bead_anchor; // the step of each bead's stored position and velocity
+  std::int64_t now = 0;                  // the current step
+  double dt = 0, gravity = 0;            // s, mm/s^2
   const Vec3* rod_velocity = nullptr;
   double bead_radius = 0;
 
@@ -50,23 +69,37 @@ struct Spheres {
   double rod_tilt_bound = 1, tilt_tolerance = 0;
 
   std::int32_t body(std::size_t i) const { return body_of[i]; }
-  // Centre (x, y, z) of sphere i, contiguous in memory.
-  const double* centre(std::size_t i) const {
-    return is_rod_sphere(i) ? &rod_centre[i].x : bead_position[i - rod_spheres].data();
+  // Seconds bead b has flown since its anchor.
+  double flight_time(std::size_t b) const { return double(now - bead_anchor[b]) * dt; }
+  // Centre of sphere i now.
+  Centre centre(std::size_t i) const {
+    if (is_rod_sphere(i))
+      return {{rod_centre[i].x, rod_centre[i].y, rod_centre[i].z}};
+    const std::size_t b = i - rod_spheres;
+    const double tau = flight_time(b);
+    const Vec3 &x = bead_position[b], &v = bead_velocity[b];
+    return {{x.x() + v.x() * tau, x.y() + v.y() * tau,
+             x.z() + v.z() * tau - 0.5 * gravity * tau * tau}};
   }
   double radius(std::size_t i) const {
     return is_rod_sphere(i) ? rod_centre[i].radius : bead_radius;
   }
-  // Velocity of the sphere's body and the sphere's swing (zero for a bead).
-  const Vec3& body_velocity(std::size_t i) const {
-    return is_rod_sphere(i) ? rod_velocity[body_of[i]] : bead_velocity[i - rod_spheres];
+  // Velocity of the sphere's body now and the sphere's swing (zero for a bead).
+  Vec3 body_velocity(std::size_t i) const {
+    if (is_rod_sphere(i))
+      return rod_velocity[body_of[i]];
+    const std::size_t b = i - rod_spheres;
+    const Vec3& v = bead_velocity[b];
+    return Vec3(v.x(), v.y(), v.z() - gravity * flight_time(b));
   }
   double swing(std::size_t i) const { return is_rod_sphere(i) ? rod_swing[i] : 0.0; }
   // Vertical velocity of sphere i (mm/s) and the bound on its vertical acceleration relative to
   // its body's centre (mm/s^2).
   double vertical_velocity(std::size_t i) const {
-    if (!is_rod_sphere(i))
-      return bead_velocity[i - rod_spheres].z();
+    if (!is_rod_sphere(i)) {
+      const std::size_t b = i - rod_spheres;
+      return bead_velocity[b].z() - gravity * flight_time(b);
+    }
     const std::size_t rod = i / per_rod;
     return rod_velocity[rod].z() + rod_signed_offset[i % per_rod] * rod_axis_rate_z[rod];
   }
@@ -75,10 +108,14 @@ struct Spheres {
   }
 };
 
-// Sizes the arrays once (radii and owners never change).
-void init_spheres(const Model& model, Spheres& spheres);
+// Sizes the arrays once (radii and owners never change); every bead is anchored at step `start`.
+void init_spheres(const Model& model, Spheres& spheres, std::int64_t start);
 // Recomputes the rods' sphere centres and swings from the bodies and points the bead views at
 // the State's arrays (no allocation, no per-bead work).
 void update_spheres(const Model& model, const State& state, Spheres& spheres);
+// Brings bead b's stored position and velocity in `state` to step spheres.now and anchors it
+// there; the same for every bead.
+void bring_bead_forward(Spheres& spheres, State& state, std::size_t b);
+void bring_beads_forward(Spheres& spheres, State& state);
 
 } // namespace rodbead

@@ -1,5 +1,6 @@
 // The step, as a named list of stages (Box2D's solver stages):
-//   1. free flight      ballistic motion and torque-free rotation over dt
+//   1. free flight      rods: ballistic motion and torque-free rotation over dt (beads fly in
+//                       closed form from their anchors, spheres.hpp: no per-bead work)
 //   2. plates           base and lid move to t + dt
 //   3. spheres          rods' sphere centres from the rod poses (beads are their own sphere)
 //   4. neighbours       Verlet list rebuilt when some sphere could have moved half the skin
@@ -57,21 +58,17 @@ private:
   std::chrono::steady_clock::time_point start_;
 };
 
-void init_workspace(const Model& m, Workspace& ws) {
-  init_spheres(m, ws.spheres);
+void init_workspace(const Model& m, const State& s, Workspace& ws) {
+  init_spheres(m, ws.spheres, s.step);
   init_neighbour_list(m, ws.neighbours);
   ws.is_touched.assign(m.rod_count + m.bead_count, 0);
 }
 
-// Stage 1: free flight of the species the scene has.
+// Stage 1: free flight of the rods (beads are ballistic, spheres.hpp).
 void fly(const Model& m, State& s) {
   if (m.rod_count) {
     free_flight_rods(m, s.rods, m.dt);
     s.work.rod_flights += m.rod_count;
-  }
-  if (m.bead_count) {
-    free_flight_beads(m, s.beads, m.dt);
-    s.work.bead_flights += m.bead_count;
   }
 }
 
@@ -87,14 +84,19 @@ void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z
   s.work.schedule_misses += counts.schedule_misses;
 }
 
-// The bodies of this step's contacts, with their poses before any impulse or projection.
-void collect_touched(const Model& m, const State& s, Workspace& ws) {
+// The bodies of this step's contacts, with their poses before any impulse or projection; their
+// beads are brought forward to now.
+void collect_touched(const Model& m, State& s, Workspace& ws) {
   ws.touched.clear();
   auto add = [&](int body) {
     if (body < 0 || ws.is_touched[body])
       return;
     ws.is_touched[body] = 1;
     const bool rod = std::size_t(body) < m.rod_count;
+    if (!rod) {
+      bring_bead_forward(ws.spheres, s, std::size_t(body) - m.rod_count);
+      ++s.work.bead_flights;
+    }
     ws.touched.push_back({body, body_position(m, s, body),
                           rod ? s.rods.axis[body] : Vec3(Vec3::Zero()), body_velocity(m, s, body),
                           body_angular_velocity(m, s, body)});
@@ -162,14 +164,47 @@ Simulator::Simulator(Model model) : Simulator(model, make_initial_state(model)) 
 
 Simulator::Simulator(Model model, State state)
     : model_(std::move(model)), state_(std::move(state)), ws_(std::make_unique<Workspace>()) {
-  init_workspace(model_, *ws_);
+  init_workspace(model_, state_, *ws_);
+  synchronised_step_ = state_.step;
 }
 
 Simulator::~Simulator() = default;
 
 State& Simulator::mutable_state() {
+  synchronise();
   ws_->neighbours.stale = true;
+  view_step_ = -1;
   return state_;
+}
+
+void Simulator::synchronise() {
+  if (state_.beads.size() == 0 || synchronised_step_ == state_.step)
+    return;
+  update_spheres(model_, state_, ws_->spheres);
+  bring_beads_forward(ws_->spheres, state_);
+  synchronised_step_ = state_.step;
+}
+
+// The State with every bead brought to the current step: state_ itself after synchronise(),
+// otherwise a copy (made once per step), so that looking at a run does not change its rounding.
+const State& Simulator::state() const {
+  if (state_.beads.size() == 0 || synchronised_step_ == state_.step)
+    return state_;
+  if (view_step_ != state_.step) {
+    view_ = state_;
+    for (std::size_t b = 0; b < view_.beads.size(); ++b) {
+      const Centre c = ws_->spheres.centre(ws_->spheres.rod_spheres + b);
+      view_.beads.position[b] = Vec3(c[0], c[1], c[2]);
+      view_.beads.velocity[b] = ws_->spheres.body_velocity(ws_->spheres.rod_spheres + b);
+    }
+    view_step_ = state_.step;
+  }
+  return view_;
+}
+
+void Simulator::reset_diagnostics() {
+  state_.diagnostics.reset();
+  view_step_ = -1;
 }
 Simulator::Simulator(Simulator&&) noexcept = default;
 
@@ -218,7 +253,7 @@ template <class V> bool finite(const V& v) {
 
 void Simulator::check_health() const {
   const Model& m = model_;
-  const State& s = state_;
+  const State& s = state();
   const double base_z = m.base_height(s.time), lid_z = base_z + m.gap;
   const double smallest = m.rod_count ? m.rod.radius.back() : m.bead_radius;
   const double speed_limit = 0.1 * smallest / m.dt; // a tenth of the smallest radius per step

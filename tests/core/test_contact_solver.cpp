@@ -21,7 +21,7 @@ namespace {
 std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_v = 0) {
   Spheres spheres;
   NeighbourList list;
-  init_spheres(m, spheres);
+  init_spheres(m, spheres, s.step);
   init_neighbour_list(m, list);
   update_spheres(m, s, spheres);
   refresh_neighbour_list(m, s, spheres, list, 0);

@@ -30,6 +30,7 @@ State stepped(const json& s, int steps) {
   Simulator sim(build_model(s, "cost scene"));
   for (int i = 0; i < steps; ++i)
     sim.step();
+  sim.synchronise(); // as at a frame: every bead brought to now
   sim.check_health();
   return sim.state();
 }

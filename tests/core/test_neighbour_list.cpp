@@ -26,7 +26,7 @@ std::set<std::pair<int, int>> brute_force_overlaps(const Model& m, const Spheres
     for (std::size_t j = i + 1; j < s.size(); ++j) {
       if (s.body(i) == s.body(j))
         continue;
-      const double *a = s.centre(i), *b = s.centre(j);
+      const Centre a = s.centre(i), b = s.centre(j);
       double dx = a[0] - b[0], dy = a[1] - b[1];
       dx -= box * std::round(dx / box);
       dy -= box * std::round(dy / box);
@@ -60,7 +60,7 @@ TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
     place(p);
   Spheres spheres;
   NeighbourList list;
-  init_spheres(m, spheres);
+  init_spheres(m, spheres, s.step);
   init_neighbour_list(m, list);
   update_spheres(m, s, spheres);
   ASSERT_TRUE(refresh_neighbour_list(m, s, spheres, list, 0));

@@ -39,11 +39,18 @@ public:
   Simulator(Simulator&&) noexcept;
 
   const Model& model() const { return model_; }
-  const State& state() const { return state_; }
+  // The state at the current step. Beads fly in closed form between contacts (core/src/
+  // spheres.hpp); this brings them to the current step in a copy when they are not there, so
+  // looking at a run never changes it. The reference is valid until the next step.
+  const State& state() const;
   // For changing the state from outside (tests, set-up): the broad phase's bounds no longer
   // hold, so the next step rebuilds the neighbour list and tests every pair and wall.
   State& mutable_state();
-  void reset_diagnostics() { state_.diagnostics.reset(); }
+  // Brings every bead's stored position and velocity to the current step. The run loop calls it
+  // at every frame, so that a run resumed from a checkpoint (written at a frame) continues
+  // bitwise as the uninterrupted run; it changes the rounding of what follows, not the physics.
+  void synchronise();
+  void reset_diagnostics();
   const StageTimes& times() const { return times_; }
 
   void step();
@@ -55,6 +62,9 @@ private:
   State state_;
   std::unique_ptr<Workspace> ws_;
   StageTimes times_;
+  std::int64_t synchronised_step_ = 0; // every bead anchored at this step
+  mutable State view_;                 // state() when beads are not synchronised
+  mutable std::int64_t view_step_ = -1;
 };
 
 } // namespace rodbead

@@ -42,6 +42,7 @@ struct Diagnostics {
 
 // Work counters per stage: tests read them to check that cost follows the scene.
 struct WorkCounters {
+  // Rods flown one step each; beads brought forward in closed form (at contacts and frames).
   std::uint64_t rod_flights = 0, bead_flights = 0;
   std::uint64_t pair_checks = 0, plate_checks = 0, lid_checks = 0, boundary_checks = 0;
   std::uint64_t neighbour_rebuilds = 0, noise_draws = 0, solver_sweeps = 0;
