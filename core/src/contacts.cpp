@@ -58,11 +58,10 @@ std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, st
   Centre a;
   double dx, dy, dz;
   const double d2 = pair_distance2(s, p, a, dx, dy, dz);
-  list.pair_tested[index] = now;
+  NeighbourList::PairTest& record = list.pair_test[index];
   if (d2 < p.reach * p.reach) {
     out.push_back(pair_contact(m, s, p, a, dx, dy, dz, d2));
-    list.pair_gap[index] = -1;
-    list.pair_closing[index] = 0;
+    record = {now, -1.0, 0.0};
     return 1;
   }
   const double d = std::sqrt(d2);
@@ -71,9 +70,8 @@ std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, st
   const double closing =
       (std::max(approach, 0.0) + s.swing(p.first) + s.swing(p.second)) * m.dt * kBoundMargin +
       kRoundoff;
-  list.pair_closing[index] = closing;
   const double gap = d - p.reach;
-  list.pair_gap[index] = gap;
+  record = {now, gap, closing};
   return steps_to_close(gap, closing);
 }
 

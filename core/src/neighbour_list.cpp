@@ -84,13 +84,13 @@ void collect_pairs(const Spheres& s, const Grid& g, NeighbourList& list) {
   const int n = g.cells_per_side;
   list.pairs.clear();
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const int cx = list.sphere_cell[i] % n, cy = list.sphere_cell[i] / n;
+    const int cy = list.sphere_cell[i] / n, cx = list.sphere_cell[i] - cy * n;
     for (int oy = -1; oy <= 1; ++oy)
       for (int ox = -1; ox <= 1; ++ox) {
         int x = cx + ox, y = cy + oy;
         if (list.periodic) {
-          x = (x + n) % n;
-          y = (y + n) % n;
+          x += x < 0 ? n : x >= n ? -n : 0;
+          y += y < 0 ? n : y >= n ? -n : 0;
         } else if (x < 0 || y < 0 || x >= n || y >= n) {
           continue;
         }
@@ -172,9 +172,8 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
     list.check_anchor.insert(list.check_anchor.end(), list.build_centre[i].c,
                              list.build_centre[i].c + 2);
   list.drift = 0;
-  list.pair_tested.assign(list.pairs.size(), now);
-  list.pair_gap.assign(list.pairs.size(), -1.0); // each pair is tested at `now` before any use
-  list.pair_closing.assign(list.pairs.size(), 0.0);
+  // Each pair is tested at `now` before any use of its record.
+  list.pair_test.assign(list.pairs.size(), NeighbourList::PairTest{now, -1.0, 0.0});
   list.pair_schedule.reset(list.pairs.size(), now);
   // The walls' schedules do not depend on the list: they carry over a rebuild that the drift
   // asks for, and start anew only when the State was changed from outside.
@@ -199,13 +198,10 @@ void touch_body(const State& state, const Spheres& s, NeighbourList& list, int b
   for (std::size_t i = first; i < last; ++i) {
     for (int k = list.pair_start[i]; k < list.pair_start[i + 1]; ++k) {
       const std::int32_t p = list.pair_index[k];
-      const double gap = list.pair_gap[p] -
-                         double(now - list.pair_tested[p]) * list.pair_closing[p] -
-                         jump * kBoundMargin;
-      const double closing = list.pair_closing[p] + extra_closing;
-      list.pair_tested[p] = now;
-      list.pair_gap[p] = gap;
-      list.pair_closing[p] = closing;
+      NeighbourList::PairTest& last = list.pair_test[p];
+      const double gap = last.gap - double(now - last.step) * last.closing - jump * kBoundMargin;
+      const double closing = last.closing + extra_closing;
+      last = {now, gap, closing};
       list.pair_schedule.bring_forward(p, now, gap < 0 ? 1 : steps_to_close(gap, closing));
     }
     list.wall_schedule.bring_forward(std::int32_t(i), now + 1);

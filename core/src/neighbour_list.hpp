@@ -73,9 +73,12 @@ struct NeighbourList {
   std::vector<double> check_anchor; // with Model::check_schedule: (x, y) of each sphere at build
 
   // The last test of each pair, made or carried forward (touch_body): its step, the gap then
-  // (mm) and the closing per step it assumed (mm).
-  std::vector<std::int64_t> pair_tested;
-  std::vector<double> pair_gap, pair_closing;
+  // (mm) and the closing per step it assumed (mm), in one record (one cache line to touch).
+  struct PairTest {
+    std::int64_t step;
+    double gap, closing;
+  };
+  std::vector<PairTest> pair_test;
   double dt = 0;
 
   TimingWheel pair_schedule; // items: pair indices

@@ -188,15 +188,18 @@ double project_overlaps(const Model& m, State& s, const std::vector<Contact>& co
                         const ContactOrder& order, double base_z, double lid_z, int sweeps,
                         ProjectionWorkspace& ws) {
   // An isolated sphere contact shares no body with any other: one move removes it exactly (and
-  // a sphere's move has no rotational part).
+  // a sphere's move has no rotational part, so its generalised inverse mass is 1 / m).
+  const double inverse_mass = 1 / m.bead_mass;
   for (std::size_t k = 0; k < order.isolated; ++k) {
     const Contact& c = contacts[order.index[k]];
-    const Push p = contact_push(m, s, c, base_z, lid_z);
-    if (!p.needed)
+    const Geometry g = current_geometry(m, s, c, base_z, lid_z);
+    if (g.gap >= -kResolved)
       continue;
-    body_position(m, s, c.body_a) += p.push / m.bead_mass;
+    const double w = c.body_b >= 0 ? inverse_mass + inverse_mass : inverse_mass;
+    const Vec3 push = (-g.gap / w) * g.n;
+    body_position(m, s, c.body_a) += push / m.bead_mass;
     if (c.body_b >= 0)
-      body_position(m, s, c.body_b) -= p.push / m.bead_mass;
+      body_position(m, s, c.body_b) -= push / m.bead_mass;
   }
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
   bool moved = order.isolated < order.index.size();
