@@ -58,44 +58,48 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
     list.cell_items[list.cell_fill[list.sphere_cell[i]]++] = std::int32_t(i);
 }
 
-void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell) {
-  const Centre& a = list.build_centre[i];
-  const double ra = s.radius(i);
+// The pairs of sphere i with the spheres of `cell` (those after i when it is i's own cell); a
+// pair is kept as (lower index, higher index), with the shift on the higher.
+void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell, bool own_cell) {
+  const double ri = s.radius(i);
   const std::int32_t body_i = s.body(i);
   for (int k = list.cell_start[cell]; k < list.cell_start[cell + 1]; ++k) {
     const int j = list.cell_items[k];
-    if (j <= i || body_i == s.body(j))
+    if ((own_cell && j <= i) || body_i == s.body(j))
       continue;
-    const Centre& b = list.build_centre[j];
+    const int first = std::min(i, j), second = std::max(i, j);
+    const Centre &a = list.build_centre[first], &b = list.build_centre[second];
     double dx = b[0] - a[0], dy = b[1] - a[1];
     const double sx = list.periodic ? periodic_shift(dx, list.box) : 0;
     const double sy = list.periodic ? periodic_shift(dy, list.box) : 0;
     dx += sx;
     dy += sy;
-    const double reach = ra + s.radius(j);
+    const double reach = ri + s.radius(j);
     const double listed = reach + list.skin;
     if (dx * dx + dy * dy > listed * listed)
       continue;
-    list.pairs.push_back({i, j, sx, sy, reach});
+    list.pairs.push_back({first, second, sx, sy, reach});
   }
 }
 
+// Each sphere against its own cell and half of the neighbouring ones (the other half finds it),
+// so every pair of cells is visited once (with at least 3 cells per side when periodic).
 void collect_pairs(const Spheres& s, const Grid& g, NeighbourList& list) {
+  static constexpr int kHalfStencil[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
   const int n = g.cells_per_side;
   list.pairs.clear();
   for (std::size_t i = 0; i < s.size(); ++i) {
     const int cy = list.sphere_cell[i] / n, cx = list.sphere_cell[i] - cy * n;
-    for (int oy = -1; oy <= 1; ++oy)
-      for (int ox = -1; ox <= 1; ++ox) {
-        int x = cx + ox, y = cy + oy;
-        if (list.periodic) {
-          x += x < 0 ? n : x >= n ? -n : 0;
-          y += y < 0 ? n : y >= n ? -n : 0;
-        } else if (x < 0 || y < 0 || x >= n || y >= n) {
-          continue;
-        }
-        add_pairs_in_cell(s, list, int(i), y * n + x);
+    for (const auto& offset : kHalfStencil) {
+      int x = cx + offset[0], y = cy + offset[1];
+      if (list.periodic) {
+        x += x < 0 ? n : x >= n ? -n : 0;
+        y += y >= n ? -n : 0;
+      } else if (x < 0 || x >= n || y >= n) {
+        continue;
       }
+      add_pairs_in_cell(s, list, int(i), y * n + x, offset[0] == 0 && offset[1] == 0);
+    }
   }
 }
 
