@@ -315,8 +315,10 @@ Vec3 coulomb(const Vec3& u, const Vec3& n, double k_t, double limit, const Vec3&
 
 // Closed-form compression and restitution of one isolated sphere contact (see the top of the
 // file). Returns the approach speed; counts an unresolved contact.
-double solve_isolated(const Model& m, State& s, const Contact& c, double wall_v,
-                      SolveReport& report) {
+} // namespace
+
+double solve_isolated_contact(const Model& m, State& s, const Contact& c, double wall_v,
+                              SolveReport& report) {
   SpherePairBodies b{&body_velocity(m, s, c.body_a),
                      &body_angular_velocity(m, s, c.body_a),
                      nullptr,
@@ -352,8 +354,6 @@ double solve_isolated(const Model& m, State& s, const Contact& c, double wall_v,
   return approach;
 }
 
-} // namespace
-
 SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>& contacts,
                            const ContactOrder& order, double wall_v, SolverWorkspace& ws) {
   SolveReport report;
@@ -369,7 +369,7 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   for (std::size_t k = 0; k < order.index.size(); ++k) {
     const std::int32_t i = order.index[k];
     if (k < order.isolated) {
-      ws.approach_speed[i] = solve_isolated(m, s, contacts[i], wall_v, report);
+      ws.approach_speed[i] = solve_isolated_contact(m, s, contacts[i], wall_v, report);
       report.sweeps = std::max(report.sweeps, 1);
       continue;
     }

@@ -57,6 +57,11 @@ struct SolveReport {
 SolveReport solve_contacts(const Model& model, State& state, const std::vector<Contact>& contacts,
                            const ContactOrder& order, double wall_velocity, SolverWorkspace& ws);
 
+// Resolves one isolated sphere contact (contacts.hpp) in closed form, as solve_contacts does;
+// returns its approach speed and counts it in `report` if it is left approaching.
+double solve_isolated_contact(const Model& model, State& state, const Contact& contact,
+                              double wall_velocity, SolveReport& report);
+
 // Scratch of the overlap projection: per-body corrections of one Jacobi sweep.
 struct ProjectionWorkspace {
   struct Correction {
@@ -76,5 +81,9 @@ struct ProjectionWorkspace {
 double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
                         const ContactOrder& order, double base_z, double lid_z, int sweeps,
                         ProjectionWorkspace& ws);
+// The same for one isolated sphere contact: its overlap removed in one move; returns what is left
+// of it divided by the smaller diameter.
+double project_isolated_contact(const Model& model, State& state, const Contact& contact,
+                                double base_z, double lid_z);
 
 } // namespace rodbead

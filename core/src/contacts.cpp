@@ -90,23 +90,30 @@ std::int64_t plate_wait(const Model& m, double gap, double rate, double accel) {
 }
 
 // Tests sphere i against the base, the lid and the lateral wall the scene has; returns the steps
-// until its next test.
+// until its next test. A lone plate contact of a bead (no pair contact in `in_pair_contact`, one
+// plate, no lateral wall) goes to `lone` (when given), every other contact to `out`.
 std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const WallBounds& w,
-                        std::vector<Contact>& out) {
+                        std::vector<Contact>& out, std::vector<Contact>* lone = nullptr,
+                        const std::vector<char>* in_pair_contact = nullptr) {
   const Centre c = s.centre(i);
   const double r = s.radius(i);
   const std::int32_t id = std::int32_t(i), body = s.body(i);
   const double below = c[2] - r - w.base_z;
   const double above = m.lid ? w.lid_z - c[2] - r : std::numeric_limits<double>::infinity();
   bool touching = false;
+  std::vector<Contact>& plates = lone && m.periodic() && !s.is_rod_sphere(i) &&
+                                         !(*in_pair_contact)[std::size_t(body)] &&
+                                         !(below < 0 && above < 0)
+                                     ? *lone
+                                     : out;
   if (below < 0) {
-    out.push_back({ContactKind::base, id, -1, body, -1, Vec3::UnitZ(), Vec3(c[0], c[1], w.base_z),
-                   below, plate_material(m, s, i), Vec3::Zero()});
+    plates.push_back({ContactKind::base, id, -1, body, -1, Vec3::UnitZ(),
+                      Vec3(c[0], c[1], w.base_z), below, plate_material(m, s, i), Vec3::Zero()});
     touching = true;
   }
   if (above < 0) {
-    out.push_back({ContactKind::lid, id, -1, body, -1, -Vec3::UnitZ(), Vec3(c[0], c[1], w.lid_z),
-                   above, plate_material(m, s, i), Vec3::Zero()});
+    plates.push_back({ContactKind::lid, id, -1, body, -1, -Vec3::UnitZ(), Vec3(c[0], c[1], w.lid_z),
+                      above, plate_material(m, s, i), Vec3::Zero()});
     touching = true;
   }
   // A touching sphere is tested again at the next step. Otherwise, below: g'' = -gravity -
@@ -220,28 +227,41 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
 
 void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double base_z,
                    double lid_z, std::int64_t now, std::vector<Contact>& contacts,
-                   ContactOrder& order, ContactScratch& scratch, ContactCounts& counts) {
+                   std::vector<Contact>& lone_plate, ContactOrder& order, ContactScratch& scratch,
+                   ContactCounts& counts) {
   contacts.clear();
+  lone_plate.clear();
   counts.pair_checks += list.pair_schedule.for_due(
       now, [&](std::int32_t p) { return test_pair(m, s, list, p, now, contacts); });
+  std::vector<char>& paired = scratch.in_pair_contact;
+  paired.resize(m.rod_count + m.bead_count, 0);
+  for (const Contact& c : contacts)
+    paired[c.body_a] = paired[c.body_b] = 1;
   const WallBounds w{base_z, lid_z, m.base_velocity(double(now) * m.dt),
                      m.amplitude * m.omega() * m.omega(), m.gravity};
   const std::size_t pairs = contacts.size();
-  const std::uint64_t tested = list.wall_schedule.for_due(
-      now, [&](std::int32_t i) { return test_walls(m, s, std::size_t(i), w, contacts); });
+  const std::uint64_t tested = list.wall_schedule.for_due(now, [&](std::int32_t i) {
+    return test_walls(m, s, std::size_t(i), w, contacts, &lone_plate, &paired);
+  });
+  for (std::size_t i = 0; i < pairs; ++i)
+    paired[contacts[i].body_a] = paired[contacts[i].body_b] = 0;
   // A plate penetrated deeper than the rods' tilt bound allows: the drift bound may not hold,
   // so the list is rebuilt at the next step.
+  auto too_deep = [&](const Contact& c) {
+    return c.kind != ContactKind::outer_wall && c.kind != ContactKind::inner_wall &&
+           c.gap < -s.tilt_tolerance;
+  };
   for (std::size_t i = pairs; i < contacts.size(); ++i)
-    list.stale |= contacts[i].kind != ContactKind::outer_wall &&
-                  contacts[i].kind != ContactKind::inner_wall &&
-                  contacts[i].gap < -s.tilt_tolerance;
+    list.stale |= too_deep(contacts[i]);
+  for (const Contact& c : lone_plate)
+    list.stale |= too_deep(c);
   counts.plate_checks += tested;
   if (m.lid)
     counts.lid_checks += tested;
   if (!m.periodic())
     counts.boundary_checks += tested;
   if (m.check_schedule)
-    counts.schedule_misses += schedule_misses(m, s, list, w, contacts.size());
+    counts.schedule_misses += schedule_misses(m, s, list, w, contacts.size() + lone_plate.size());
   order_contacts(m, contacts, order, scratch);
 }
 

@@ -50,6 +50,7 @@ struct ContactOrder {
 
 struct ContactScratch {
   std::vector<int> contacts_of_body; // per global body id, zero between steps
+  std::vector<char> in_pair_contact; // per global body id, zero between steps
   struct OrderKey {
     std::uint64_t major; // part, first sphere, kind
     std::uint32_t minor; // second sphere + 1
@@ -59,9 +60,15 @@ struct ContactScratch {
 };
 
 // Fills `contacts` (cleared first) with every contact of the current configuration at step
-// `now`, and `order` with the order of visit above. base_z and lid_z are the plate heights now.
+// `now`, and `order` with the order of visit above, except the lone plate contacts: a bead
+// touching the base or the lid and nothing else this step (in a box without a lateral wall),
+// which go to `lone_plate` (cleared first). Most contacts of a vibrated bed are those: beads
+// resting on a plate, touching it at every step of the part of the cycle in which it pushes them,
+// and their own list spares them the general bookkeeping. base_z and lid_z are the plate heights
+// now.
 void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& list, double base_z,
                    double lid_z, std::int64_t now, std::vector<Contact>& contacts,
-                   ContactOrder& order, ContactScratch& scratch, ContactCounts& counts);
+                   std::vector<Contact>& lone_plate, ContactOrder& order, ContactScratch& scratch,
+                   ContactCounts& counts);
 
 } // namespace rodbead

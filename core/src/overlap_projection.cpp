@@ -184,23 +184,29 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
 
 } // namespace
 
-double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
-                        const ContactOrder& order, double base_z, double lid_z, int sweeps,
-                        ProjectionWorkspace& ws) {
-  // An isolated sphere contact shares no body with any other: one move removes it exactly (and
-  // a sphere's move has no rotational part, so its generalised inverse mass is 1 / m).
+double project_isolated_contact(const Model& m, State& s, const Contact& c, double base_z,
+                                double lid_z) {
+  // A sphere's move has no rotational part, so its generalised inverse mass is 1 / m.
   const double inverse_mass = 1 / m.bead_mass;
-  for (std::size_t k = 0; k < order.isolated; ++k) {
-    const Contact& c = contacts[order.index[k]];
-    const Geometry g = current_geometry(m, s, c, base_z, lid_z);
-    if (g.gap >= -kResolved)
-      continue;
+  const Geometry g = current_geometry(m, s, c, base_z, lid_z);
+  if (g.gap < -kResolved) {
     const double w = c.body_b >= 0 ? inverse_mass + inverse_mass : inverse_mass;
     const Vec3 push = (-g.gap / w) * g.n;
     body_position(m, s, c.body_a) += push / m.bead_mass;
     if (c.body_b >= 0)
       body_position(m, s, c.body_b) -= push / m.bead_mass;
   }
+  return -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c);
+}
+
+double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
+                        const ContactOrder& order, double base_z, double lid_z, int sweeps,
+                        ProjectionWorkspace& ws) {
+  // An isolated sphere contact shares no body with any other: one move removes it exactly.
+  double worst = 0;
+  for (std::size_t k = 0; k < order.isolated; ++k)
+    worst =
+        std::max(worst, project_isolated_contact(m, s, contacts[order.index[k]], base_z, lid_z));
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
   bool moved = order.isolated < order.index.size();
   int sweep = 0;
@@ -212,9 +218,10 @@ double project_overlaps(const Model& m, State& s, const std::vector<Contact>& co
     ws.local_index[body] = -1;
   ws.bodies.clear();
   ws.correction.clear();
-  double worst = 0;
-  for (const auto& c : contacts)
+  for (std::size_t k = order.isolated; k < order.index.size(); ++k) {
+    const Contact& c = contacts[order.index[k]];
     worst = std::max(worst, -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c));
+  }
   return worst;
 }
 

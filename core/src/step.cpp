@@ -5,7 +5,9 @@
 //   3. spheres          rods' sphere centres from the rod poses (beads are their own sphere)
 //   4. neighbours       Verlet list rebuilt when some sphere could have moved half the skin
 //   5. narrow phase     the pairs and walls whose schedules say they could touch are tested
-//   6. solve            impulses: compression, restitution, energy guard (contact_solver.cpp)
+//   6. solve            impulses: compression, restitution, energy guard (contact_solver.cpp);
+//                       the lone plate contacts (contacts.hpp) solved, moved and rescheduled
+//                       first, one bead at a time
 //   7. noise            rotational kicks at rod-plate impacts (plate_noise.cpp)
 //   8. projection       residual overlap removed without touching velocities
 //   9. reschedule       the schedules of the bodies that took part in a contact take the change
@@ -30,6 +32,7 @@ struct Workspace {
   Spheres spheres;
   NeighbourList neighbours;
   std::vector<Contact> contacts;
+  std::vector<Contact> lone_plate; // beads touching one plate and nothing else (contacts.hpp)
   ContactOrder contact_order;
   ContactScratch contact_scratch;
   SolverWorkspace solver;
@@ -75,8 +78,8 @@ void fly(const Model& m, State& s) {
 // Stage 5: the narrow phase, with its work counted.
 void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z) {
   ContactCounts counts;
-  find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, s.step, ws.contacts, ws.contact_order,
-                ws.contact_scratch, counts);
+  find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, s.step, ws.contacts, ws.lone_plate,
+                ws.contact_order, ws.contact_scratch, counts);
   s.work.pair_checks += counts.pair_checks;
   s.work.plate_checks += counts.plate_checks;
   s.work.lid_checks += counts.lid_checks;
@@ -110,8 +113,7 @@ void collect_touched(const Model& m, State& s, Workspace& ws) {
 // Stage 9: the touched bodies' velocities and poses changed: their pairs' last tests are carried
 // forward with the change (neighbour_list.hpp), their wall tests are due at the next step, and
 // the drift bound takes the projection's horizontal moves.
-void reschedule(const Model& m, const State& s, Workspace& ws) {
-  double moved = 0;
+void reschedule(const Model& m, const State& s, Workspace& ws, double moved) {
   const double reach = ws.spheres.rod_reach;
   for (const Workspace::TouchedBody& t : ws.touched) {
     const bool rod = std::size_t(t.body) < m.rod_count;
@@ -127,35 +129,66 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
   ws.neighbours.drift += moved * kBoundMargin;
 }
 
-// Stages 6-8: impulses, noise, overlap projection, and their diagnostics.
+// Stages 6, 8 and 9 for the lone plate contacts, one bead at a time: the same closed-form
+// impulse and single move as for any isolated contact, and the bead's pairs carried forward.
+// Returns the largest horizontal move (none: the plates' normal is vertical).
+double resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double base_z,
+                                   double lid_z, SolveReport& report, double& overlap) {
+  const double wall_v = m.base_velocity(s.time);
+  double moved = 0;
+  for (const Contact& c : ws.lone_plate) {
+    const std::size_t bead = std::size_t(c.body_a) - m.rod_count;
+    bring_bead_forward(ws.spheres, s, bead);
+    ++s.work.bead_flights;
+    const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];
+    solve_isolated_contact(m, s, c, wall_v, report);
+    overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
+    const Vec3 d = s.beads.position[bead] - position;
+    moved = std::max(moved, planar_length(d.x(), d.y()));
+    touch_body(s, ws.spheres, ws.neighbours, c.body_a, (s.beads.velocity[bead] - velocity).norm(),
+               d.norm(), s.step);
+  }
+  if (!ws.lone_plate.empty())
+    report.sweeps = std::max(report.sweeps, 1);
+  return moved;
+}
+
+// Stages 6-9: impulses, noise, overlap projection, rescheduling, and their diagnostics.
 void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_z,
              StageTimes& times) {
-  collect_touched(m, s, ws);
   SolveReport report;
+  double overlap = 0, moved = 0;
   {
     StageTimer t(times.solve);
-    report =
+    moved = resolve_lone_plate_contacts(m, s, ws, base_z, lid_z, report, overlap);
+  }
+  collect_touched(m, s, ws);
+  {
+    StageTimer t(times.solve);
+    const SolveReport general =
         solve_contacts(m, s, ws.contacts, ws.contact_order, m.base_velocity(s.time), ws.solver);
+    report.sweeps = std::max(report.sweeps, general.sweeps);
+    report.unresolved += general.unresolved;
+    report.energy_clamps += general.energy_clamps;
   }
   {
     StageTimer t(times.noise);
     s.work.noise_draws += apply_plate_noise(m, s, ws.contacts, ws.solver.approach_speed, ws.noise);
   }
-  double overlap;
   {
     StageTimer t(times.projection);
-    overlap = project_overlaps(m, s, ws.contacts, ws.contact_order, base_z, lid_z,
-                               m.position_sweeps, ws.projection);
+    overlap = std::max(overlap, project_overlaps(m, s, ws.contacts, ws.contact_order, base_z, lid_z,
+                                                 m.position_sweeps, ws.projection));
   }
   Diagnostics& d = s.diagnostics;
   d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
   d.unresolved_contacts += report.unresolved;
   d.max_solver_sweeps = std::max(d.max_solver_sweeps, report.sweeps);
-  d.contact_steps += ws.contacts.size();
+  d.contact_steps += ws.contacts.size() + ws.lone_plate.size();
   d.energy_clamps += report.energy_clamps;
   s.work.solver_sweeps += std::uint64_t(report.sweeps);
   StageTimer t(times.neighbours);
-  reschedule(m, s, ws);
+  reschedule(m, s, ws, moved);
 }
 
 } // namespace
@@ -232,7 +265,7 @@ void Simulator::step() {
     StageTimer t(times_.narrow_phase);
     detect(m, s, ws, base_z, lid_z);
   }
-  if (!ws.contacts.empty())
+  if (!ws.contacts.empty() || !ws.lone_plate.empty())
     resolve(m, s, ws, base_z, lid_z, times_);
   ++s.diagnostics.steps;
 }

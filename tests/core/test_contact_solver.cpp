@@ -29,10 +29,14 @@ std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_
   ContactOrder order;
   ContactScratch scratch;
   ContactCounts counts;
-  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, order, scratch, counts);
+  std::vector<Contact> lone_plate;
+  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, lone_plate, order, scratch, counts);
   SolverWorkspace ws;
   solve_contacts(m, s, contacts, order, wall_v, ws);
-  return contacts.size();
+  SolveReport report;
+  for (const Contact& c : lone_plate)
+    solve_isolated_contact(m, s, c, wall_v, report);
+  return contacts.size() + lone_plate.size();
 }
 
 Model two_beads(double mu, double e) {

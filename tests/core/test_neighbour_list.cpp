@@ -73,7 +73,8 @@ TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
   ContactOrder order;
   ContactScratch scratch;
   ContactCounts counts;
-  find_contacts(m, spheres, list, -1e3, 1e3, 0, contacts, order, scratch, counts);
+  std::vector<Contact> lone_plate; // none: the plates are far away
+  find_contacts(m, spheres, list, -1e3, 1e3, 0, contacts, lone_plate, order, scratch, counts);
   std::set<std::pair<int, int>> from_list;
   for (const auto& c : contacts)
     from_list.insert({c.sphere_a, c.sphere_b});
