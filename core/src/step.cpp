@@ -6,8 +6,8 @@
 //   4. neighbours       Verlet list rebuilt when some sphere could have moved half the skin
 //   5. narrow phase     the pairs and walls whose schedules say they could touch are tested
 //   6. solve            impulses: compression, restitution, energy guard (contact_solver.cpp);
-//                       the lone plate contacts (contacts.hpp) solved, moved and rescheduled
-//                       first, one bead at a time
+//                       the lone plate contacts (contacts.hpp) solved and moved first, one
+//                       bead at a time
 //   7. noise            rotational kicks at rod-plate impacts (plate_noise.cpp)
 //   8. projection       residual overlap removed without touching velocities
 //   9. reschedule       the schedules of the bodies that took part in a contact take the change
@@ -87,10 +87,9 @@ void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z
   s.work.schedule_misses += counts.schedule_misses;
 }
 
-// The bodies of this step's contacts, with their poses before any impulse or projection; their
-// beads are brought forward to now.
+// The bodies of this step's general contacts, with their poses before any impulse or
+// projection, added to ws.touched; their beads are brought forward to now.
 void collect_touched(const Model& m, State& s, Workspace& ws) {
-  ws.touched.clear();
   auto add = [&](int body) {
     if (body < 0 || ws.is_touched[body])
       return;
@@ -113,7 +112,8 @@ void collect_touched(const Model& m, State& s, Workspace& ws) {
 // Stage 9: the touched bodies' velocities and poses changed: their pairs' last tests are carried
 // forward with the change (neighbour_list.hpp), their wall tests are due at the next step, and
 // the drift bound takes the projection's horizontal moves.
-void reschedule(const Model& m, const State& s, Workspace& ws, double moved) {
+void reschedule(const Model& m, const State& s, Workspace& ws) {
+  double moved = 0;
   const double reach = ws.spheres.rod_reach;
   for (const Workspace::TouchedBody& t : ws.touched) {
     const bool rod = std::size_t(t.body) < m.rod_count;
@@ -129,38 +129,34 @@ void reschedule(const Model& m, const State& s, Workspace& ws, double moved) {
   ws.neighbours.drift += moved * kBoundMargin;
 }
 
-// Stages 6, 8 and 9 for the lone plate contacts, one bead at a time: the same closed-form
-// impulse and single move as for any isolated contact, and the bead's pairs carried forward.
-// Returns the largest horizontal move (none: the plates' normal is vertical).
-double resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double base_z,
-                                   double lid_z, SolveReport& report, double& overlap) {
+// Stages 6 and 8 for the lone plate contacts, one bead at a time: the same closed-form impulse
+// and single move as for any isolated contact. Their beads join ws.touched (no other contact
+// touches them), with their poses before.
+void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double base_z,
+                                 double lid_z, SolveReport& report, double& overlap) {
   const double wall_v = m.base_velocity(s.time);
-  double moved = 0;
   for (const Contact& c : ws.lone_plate) {
     const std::size_t bead = std::size_t(c.body_a) - m.rod_count;
     bring_bead_forward(ws.spheres, s, bead);
     ++s.work.bead_flights;
-    const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];
+    ws.touched.push_back({c.body_a, s.beads.position[bead], Vec3::Zero(), s.beads.velocity[bead],
+                          s.beads.angular_velocity[bead]});
     solve_isolated_contact(m, s, c, wall_v, report);
     overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
-    const Vec3 d = s.beads.position[bead] - position;
-    moved = std::max(moved, planar_length(d.x(), d.y()));
-    touch_body(s, ws.spheres, ws.neighbours, c.body_a, (s.beads.velocity[bead] - velocity).norm(),
-               d.norm(), s.step);
   }
   if (!ws.lone_plate.empty())
     report.sweeps = std::max(report.sweeps, 1);
-  return moved;
 }
 
 // Stages 6-9: impulses, noise, overlap projection, rescheduling, and their diagnostics.
 void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_z,
              StageTimes& times) {
   SolveReport report;
-  double overlap = 0, moved = 0;
+  double overlap = 0;
+  ws.touched.clear();
   {
     StageTimer t(times.solve);
-    moved = resolve_lone_plate_contacts(m, s, ws, base_z, lid_z, report, overlap);
+    resolve_lone_plate_contacts(m, s, ws, base_z, lid_z, report, overlap);
   }
   collect_touched(m, s, ws);
   {
@@ -188,7 +184,7 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   d.energy_clamps += report.energy_clamps;
   s.work.solver_sweeps += std::uint64_t(report.sweeps);
   StageTimer t(times.neighbours);
-  reschedule(m, s, ws, moved);
+  reschedule(m, s, ws);
 }
 
 } // namespace
