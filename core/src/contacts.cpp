@@ -67,9 +67,11 @@ std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, st
   const double d = std::sqrt(d2);
   const Vec3 v = s.body_velocity(p.first) - s.body_velocity(p.second);
   const double approach = -(dx * v.x() + dy * v.y() + dz * v.z()) / d;
+  const int riding = (list.riding[std::size_t(s.body(p.first))] != 0) +
+                     (list.riding[std::size_t(s.body(p.second))] != 0);
   const double closing =
       (std::max(approach, 0.0) + s.swing(p.first) + s.swing(p.second)) * m.dt * kBoundMargin +
-      kRoundoff;
+      kRoundoff + riding * list.rider_allowance;
   const double gap = d - p.reach;
   record = {now, gap, closing};
   return steps_to_close(gap, closing);
@@ -157,6 +159,34 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
   return touching ? 1 : wait;
 }
 
+// The riders' plate tests (neighbour_list.hpp): a rider still touching its plate, and nothing
+// else, gives a lone plate contact; one that has lifted off or touches a sphere leaves the
+// riders and is tested from the wheel at this step. Returns the number tested.
+std::uint64_t test_riders(const Model& m, const Spheres& s, NeighbourList& list,
+                          const WallBounds& w, std::int64_t now, const std::vector<char>& paired,
+                          std::vector<Contact>& lone) {
+  std::size_t kept = 0;
+  for (const std::int32_t i : list.riders) {
+    const std::int32_t body = s.body(std::size_t(i));
+    const Centre c = s.centre(std::size_t(i));
+    const double r = s.radius(std::size_t(i));
+    const bool base = list.riding[std::size_t(body)] > 0;
+    const double gap = base ? c[2] - r - w.base_z : w.lid_z - c[2] - r;
+    if (paired[std::size_t(body)] || !(gap < 0)) {
+      list.riding[std::size_t(body)] = 0;
+      list.wall_schedule.bring_forward(i, now);
+      continue;
+    }
+    lone.push_back({base ? ContactKind::base : ContactKind::lid, i, -1, body, -1,
+                    base ? Vec3(Vec3::UnitZ()) : Vec3(-Vec3::UnitZ()),
+                    Vec3(c[0], c[1], base ? w.base_z : w.lid_z), gap, m.bead_wall, Vec3::Zero()});
+    list.riders[kept++] = i;
+  }
+  const std::uint64_t tested = list.riders.size();
+  list.riders.resize(kept);
+  return tested;
+}
+
 // Isolated contacts first (as found), then the others by (part, first sphere, kind, second
 // sphere), where the parts are sphere pairs, plates, lateral walls. An isolated contact has both
 // bodies beads (or a bead and a wall) with this one contact.
@@ -240,7 +270,8 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   const WallBounds w{base_z, lid_z, m.base_velocity(double(now) * m.dt),
                      m.amplitude * m.omega() * m.omega(), m.gravity};
   const std::size_t pairs = contacts.size();
-  const std::uint64_t tested = list.wall_schedule.for_due(now, [&](std::int32_t i) {
+  const std::uint64_t ridden = test_riders(m, s, list, w, now, paired, lone_plate);
+  const std::uint64_t tested = ridden + list.wall_schedule.for_due(now, [&](std::int32_t i) {
     return test_walls(m, s, std::size_t(i), w, contacts, &lone_plate, &paired);
   });
   for (std::size_t i = 0; i < pairs; ++i)

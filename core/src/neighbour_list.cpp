@@ -153,6 +153,15 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
   list.dt = model.dt;
   list.rod_inertia_perp = model.rod.inertia_perp;
   list.rod_inertia_axis = model.rod.inertia_axis;
+  const double plate_speed_range = 2 * model.amplitude * model.omega();
+  list.rider_friction_allowance =
+      model.bead_wall.mu * (plate_speed_range + model.gravity / model.frequency);
+  list.rider_allowance_speed = plate_speed_range +
+                               model.gravity * double(TimingWheel::kHorizon) * model.dt +
+                               list.rider_friction_allowance;
+  list.rider_allowance = list.rider_allowance_speed * model.dt * kBoundMargin;
+  list.riders.clear();
+  list.riding.assign(model.rod_count + model.bead_count, 0);
 }
 
 bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& s,
@@ -181,8 +190,12 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
   list.pair_schedule.reset(list.pairs.size(), now);
   // The walls' schedules do not depend on the list: they carry over a rebuild that the drift
   // asks for, and start anew only when the State was changed from outside.
-  if (!list.built || list.stale)
+  if (!list.built || list.stale) {
     list.wall_schedule.reset(s.size(), now);
+    for (const std::int32_t i : list.riders) // every sphere is tested from the wheel now
+      list.riding[std::size_t(s.body(std::size_t(i)))] = 0;
+    list.riders.clear();
+  }
   list.built = true;
   list.stale = false;
   return true;
@@ -212,6 +225,18 @@ void touch_body(const State& state, const Spheres& s, NeighbourList& list, int b
   }
   list.horizontal_speed =
       std::max(list.horizontal_speed, horizontal_speed_bound(list, state, s, body) * kBoundMargin);
+}
+
+void start_riding(const State& state, const Spheres& s, NeighbourList& list, int body,
+                  std::int8_t side) {
+  const std::int32_t sphere = std::int32_t(s.rod_spheres + std::size_t(body) - state.rods.size());
+  list.riding[std::size_t(body)] = side;
+  list.riders.push_back(sphere);
+  list.wall_schedule.cancel(sphere);
+  list.horizontal_speed =
+      std::max(list.horizontal_speed,
+               (horizontal_speed_bound(list, state, s, body) + list.rider_friction_allowance) *
+                   kBoundMargin);
 }
 
 } // namespace rodbead

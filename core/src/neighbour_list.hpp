@@ -30,6 +30,16 @@
 //    the gap now is at least g - (steps since) c dt - |d| and from now on closes at most at
 //    c + |dv| + |dw| (largest sphere offset) (the triangle inequality), and the pair's next test
 //    is brought forward if that says so. Its wall tests are brought forward to the next step.
+//    Riders: a bead resting on a plate is touched at every step of the part of the cycle in which
+//    the plate pushes it. While it rides, its velocity is the plate's (after each perfectly
+//    inelastic contact) plus a horizontal part that only friction changes, and once it lifts off
+//    it falls: over the schedule horizon H its velocity differs from that at any earlier step by
+//    at most 2 a0 (2 pi f) (the plate's velocity range) + g H dt (gravity after lift-off, or on
+//    a falling partner) + mu (2 a0 (2 pi f) + g / f) (friction over a riding phase, shorter than
+//    a period). That is the rider allowance: a pair test adds it to the closing of each riding
+//    body, and when a bead starts to ride its pairs are carried forward with it once; then its
+//    contacts while it rides need not touch its pairs, and its plate test runs from the riders'
+//    list at every step. The horizontal speed bound takes the friction part when it starts.
 //    A sphere's plate tests use the quadratic bound g(t) >= g + u t - A t^2 / 2, with u the
 //    signed rate at which the gap opens now (the sphere's vertical velocity against the plate's)
 //    and A the largest closing acceleration: gravity, the plates' a0 (2 pi f)^2 and the sphere's
@@ -81,6 +91,16 @@ struct NeighbourList {
   std::vector<PairTest> pair_test;
   double dt = 0;
 
+  // Riders: beads resting on a plate (their last contact, lone and perfectly inelastic, left them
+  // moving with it). Their plate test runs at every step from this list instead of the wheel,
+  // and their pairs' closing bounds include `rider_allowance` (mm per step) instead of being
+  // carried forward at each of their contacts: see "Riders" above.
+  std::vector<std::int32_t> riders;    // sphere indices
+  std::vector<std::int8_t> riding;     // per global body id: 1 base, -1 lid, 0 not riding
+  double rider_allowance = 0;          // mm per step
+  double rider_allowance_speed = 0;    // the same in mm/s
+  double rider_friction_allowance = 0; // mm/s
+
   TimingWheel pair_schedule; // items: pair indices
   TimingWheel wall_schedule; // items: sphere indices
 
@@ -116,5 +136,10 @@ inline double planar_length(double x, double y) {
 // spheres' largest horizontal speed about the centre.
 double horizontal_speed_bound(const NeighbourList& list, const State& state, const Spheres& spheres,
                               int body);
+
+// Bead `body` starts to ride (touch_body has taken its contact): its wall tests leave the wheel
+// for the riders' list and the horizontal speed bound takes the friction allowance.
+void start_riding(const State& state, const Spheres& spheres, NeighbourList& list, int body,
+                  std::int8_t side);
 
 } // namespace rodbead

@@ -29,6 +29,8 @@ public:
     for (std::size_t i = 0; i < items; ++i)
       slot[i] = std::int32_t(i);
   }
+  // Takes `item` off the wheel (its entries become stale) until it is brought forward again.
+  void cancel(std::int32_t item) { due_step_[std::size_t(item)] = INT64_MAX; }
   // Files `item` under step `step` if that is earlier than its current due step.
   void bring_forward(std::int32_t item, std::int64_t step) {
     if (due_step_[std::size_t(item)] > step)

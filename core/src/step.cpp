@@ -129,21 +129,41 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
   ws.neighbours.drift += moved * kBoundMargin;
 }
 
-// Stages 6 and 8 for the lone plate contacts, one bead at a time: the same closed-form impulse
-// and single move as for any isolated contact. Their beads join ws.touched (no other contact
-// touches them), with their poses before.
+// Stages 6, 8 and 9 for the lone plate contacts, one bead at a time: the same closed-form impulse
+// and single move as for any isolated contact. A bead that the contact leaves moving with the
+// plate (no restitution phase) rides (neighbour_list.hpp): when it starts to, its pairs are
+// carried forward with the rider allowance; while it rides, nothing more. Any other bead joins
+// ws.touched (no other contact touches it), with its pose before.
 void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double base_z,
                                  double lid_z, SolveReport& report, double& overlap) {
   const double wall_v = m.base_velocity(s.time);
+  NeighbourList& list = ws.neighbours;
   for (const Contact& c : ws.lone_plate) {
     const std::size_t bead = std::size_t(c.body_a) - m.rod_count;
     bring_bead_forward(ws.spheres, s, bead);
     ++s.work.bead_flights;
-    ws.touched.push_back({c.body_a, s.beads.position[bead], Vec3::Zero(), s.beads.velocity[bead],
-                          s.beads.angular_velocity[bead]});
-    solve_isolated_contact(m, s, c, wall_v, report);
+    const bool was_riding = list.riding[std::size_t(c.body_a)] != 0;
+    const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];
+    const Vec3 spin = s.beads.angular_velocity[bead];
+    const double approach = solve_isolated_contact(m, s, c, wall_v, report);
     overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
+    const bool resting = !(approach > m.restitution_threshold && c.material.e > 0);
+    if (resting && was_riding)
+      continue;
+    if (!resting) {
+      list.riding[std::size_t(c.body_a)] = 0; // leaves the riders, if it rode
+      ws.touched.push_back({c.body_a, position, Vec3::Zero(), velocity, spin});
+      continue;
+    }
+    const double jump = (s.beads.position[bead] - position).norm();
+    touch_body(s, ws.spheres, list, c.body_a,
+               (s.beads.velocity[bead] - velocity).norm() + list.rider_allowance_speed, jump,
+               s.step);
+    start_riding(s, ws.spheres, list, c.body_a, c.kind == ContactKind::base ? 1 : -1);
   }
+  std::erase_if(list.riders, [&](std::int32_t i) {
+    return list.riding[std::size_t(ws.spheres.body(std::size_t(i)))] == 0;
+  });
   if (!ws.lone_plate.empty())
     report.sweeps = std::max(report.sweeps, 1);
 }

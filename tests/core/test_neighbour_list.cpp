@@ -92,7 +92,9 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   // four cases: the pairs' radial closing at 0.7x, 8,700-17,000; the plates' acceleration left
   // out of the base bound, 11,600-36,000, or out of the lid's, 0-6,600; the plate's velocity
   // left out of the base bound, 15,500-41,000; the drift growing at 0.3x, 326,000-376,000; a
-  // pair's last test carried past a contact without the velocity change, 9,900-23,000. Without
+  // pair's last test carried past a contact without the velocity change, 9,900-23,000; riders'
+  // pairs tested without the rider allowance, 607-680 (in the two periodic cases, the only ones
+  // with riders), or carried forward without it when a bead starts to ride, 26. Without
   // the projection's move it still passes: those moves, ~1e-5 mm, are far below the gaps.)
   struct Case {
     const char* boundary;
