@@ -343,7 +343,7 @@ double solve_isolated_contact(const Model& m, State& s, const Contact& c, double
   const double mu = c.material.mu;
   const Vec3 pt_c = mu > 0 ? coulomb(u, n, k_t, mu * pn_c, Vec3::Zero()) : Vec3::Zero();
   b.apply(pn_c * n + pt_c);
-  if (approach > m.restitution_threshold && c.material.e > 0) {
+  if (restitutes(m, c.material, approach)) {
     const Vec3 u1 = b.velocity(wall_v);
     const double pn_r = std::max(0.0, (c.material.e * approach - u1.dot(n)) / k_n);
     const Vec3 pt_r = mu > 0 ? coulomb(u1, n, k_t, mu * (pn_c + pn_r), pt_c) : pt_c;

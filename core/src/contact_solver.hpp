@@ -57,6 +57,12 @@ struct SolveReport {
 SolveReport solve_contacts(const Model& model, State& state, const std::vector<Contact>& contacts,
                            const ContactOrder& order, double wall_velocity, SolverWorkspace& ws);
 
+// Whether a contact that approaches at `approach` (mm/s) has a restitution phase: slower impacts
+// are perfectly inelastic (solver.restitution_threshold), and so are all with e = 0.
+inline bool restitutes(const Model& model, const Material& material, double approach) {
+  return approach > model.restitution_threshold && material.e > 0;
+}
+
 // Resolves one isolated sphere contact (contacts.hpp) in closed form, as solve_contacts does;
 // returns its approach speed and counts it in `report` if it is left approaching.
 double solve_isolated_contact(const Model& model, State& state, const Contact& contact,

@@ -147,7 +147,7 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
     const Vec3 spin = s.beads.angular_velocity[bead];
     const double approach = solve_isolated_contact(m, s, c, wall_v, report);
     overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
-    const bool resting = !(approach > m.restitution_threshold && c.material.e > 0);
+    const bool resting = !restitutes(m, c.material, approach);
     if (resting && was_riding)
       continue;
     if (!resting) {
