@@ -77,6 +77,21 @@ std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, st
   return steps_to_close(gap, closing);
 }
 
+// Sphere i (centre c) touching the base or the lid at `plate_z` with surface gap `gap` < 0.
+Contact plate_contact(const Model& m, const Spheres& s, std::size_t i, bool base, const Centre& c,
+                      double plate_z, double gap) {
+  return {base ? ContactKind::base : ContactKind::lid,
+          std::int32_t(i),
+          -1,
+          s.body(i),
+          -1,
+          base ? Vec3(Vec3::UnitZ()) : Vec3(-Vec3::UnitZ()),
+          Vec3(c[0], c[1], plate_z),
+          gap,
+          plate_material(m, s, i),
+          Vec3::Zero()};
+}
+
 struct WallBounds {
   double base_z, lid_z;
   double plate_velocity; // the plates' vertical velocity now (mm/s)
@@ -109,13 +124,11 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
                                      ? *lone
                                      : out;
   if (below < 0) {
-    plates.push_back({ContactKind::base, id, -1, body, -1, Vec3::UnitZ(),
-                      Vec3(c[0], c[1], w.base_z), below, plate_material(m, s, i), Vec3::Zero()});
+    plates.push_back(plate_contact(m, s, i, true, c, w.base_z, below));
     touching = true;
   }
   if (above < 0) {
-    plates.push_back({ContactKind::lid, id, -1, body, -1, -Vec3::UnitZ(), Vec3(c[0], c[1], w.lid_z),
-                      above, plate_material(m, s, i), Vec3::Zero()});
+    plates.push_back(plate_contact(m, s, i, false, c, w.lid_z, above));
     touching = true;
   }
   // A touching sphere is tested again at the next step. Otherwise, below: g'' = -gravity -
@@ -177,9 +190,7 @@ std::uint64_t test_riders(const Model& m, const Spheres& s, NeighbourList& list,
       list.wall_schedule.bring_forward(i, now);
       continue;
     }
-    lone.push_back({base ? ContactKind::base : ContactKind::lid, i, -1, body, -1,
-                    base ? Vec3(Vec3::UnitZ()) : Vec3(-Vec3::UnitZ()),
-                    Vec3(c[0], c[1], base ? w.base_z : w.lid_z), gap, m.bead_wall, Vec3::Zero()});
+    lone.push_back(plate_contact(m, s, std::size_t(i), base, c, base ? w.base_z : w.lid_z, gap));
     list.riders[kept++] = i;
   }
   const std::uint64_t tested = list.riders.size();

@@ -191,20 +191,17 @@ double project_isolated_contact(const Model& m, State& s, const Contact& c, doub
   if (c.kind == ContactKind::base || c.kind == ContactKind::lid) {
     // Nothing has moved the bead since the contact was found: its gap is still c.gap, and the
     // move is along z only (the same arithmetic as below, without the zero components).
-    double& z = body_position(m, s, c.body_a).z();
     if (c.gap < -kResolved)
-      z += ((-c.gap / inverse_mass) * c.normal.z()) / m.bead_mass;
-    const double gap =
-        c.kind == ContactKind::base ? z - m.bead_radius - base_z : lid_z - z - m.bead_radius;
-    return -gap / (2 * m.bead_radius);
-  }
-  const Geometry g = current_geometry(m, s, c, base_z, lid_z);
-  if (g.gap < -kResolved) {
-    const double w = c.body_b >= 0 ? inverse_mass + inverse_mass : inverse_mass;
-    const Vec3 push = (-g.gap / w) * g.n;
-    body_position(m, s, c.body_a) += push / m.bead_mass;
-    if (c.body_b >= 0)
-      body_position(m, s, c.body_b) -= push / m.bead_mass;
+      body_position(m, s, c.body_a).z() += ((-c.gap / inverse_mass) * c.normal.z()) / m.bead_mass;
+  } else {
+    const Geometry g = current_geometry(m, s, c, base_z, lid_z);
+    if (g.gap < -kResolved) {
+      const double w = c.body_b >= 0 ? inverse_mass + inverse_mass : inverse_mass;
+      const Vec3 push = (-g.gap / w) * g.n;
+      body_position(m, s, c.body_a) += push / m.bead_mass;
+      if (c.body_b >= 0)
+        body_position(m, s, c.body_b) -= push / m.bead_mass;
+    }
   }
   return -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c);
 }

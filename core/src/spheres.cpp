@@ -84,12 +84,12 @@ void bring_bead_forward(Spheres& spheres, State& state, std::size_t b) {
   state.beads.position[b] = Vec3(c[0], c[1], c[2]);
   state.beads.velocity[b].z() -= spheres.gravity * tau;
   spheres.bead_anchor[b] = spheres.now;
+  ++state.work.bead_flights;
 }
 
 void bring_beads_forward(Spheres& spheres, State& state) {
   for (std::size_t b = 0; b < state.beads.size(); ++b)
     bring_bead_forward(spheres, state, b);
-  state.work.bead_flights += state.beads.size();
 }
 
 } // namespace rodbead

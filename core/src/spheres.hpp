@@ -114,7 +114,7 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start);
 // the State's arrays (no allocation, no per-bead work).
 void update_spheres(const Model& model, const State& state, Spheres& spheres);
 // Brings bead b's stored position and velocity in `state` to step spheres.now and anchors it
-// there; the same for every bead.
+// there (counted in state.work.bead_flights); the same for every bead.
 void bring_bead_forward(Spheres& spheres, State& state, std::size_t b);
 void bring_beads_forward(Spheres& spheres, State& state);
 

@@ -97,7 +97,6 @@ void collect_touched(const Model& m, State& s, Workspace& ws) {
     const bool rod = std::size_t(body) < m.rod_count;
     if (!rod) {
       bring_bead_forward(ws.spheres, s, std::size_t(body) - m.rod_count);
-      ++s.work.bead_flights;
     }
     ws.touched.push_back({body, body_position(m, s, body),
                           rod ? s.rods.axis[body] : Vec3(Vec3::Zero()), body_velocity(m, s, body),
@@ -141,7 +140,6 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
   for (const Contact& c : ws.lone_plate) {
     const std::size_t bead = std::size_t(c.body_a) - m.rod_count;
     bring_bead_forward(ws.spheres, s, bead);
-    ++s.work.bead_flights;
     const bool was_riding = list.riding[std::size_t(c.body_a)] != 0;
     const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];
     const Vec3 spin = s.beads.angular_velocity[bead];
