@@ -107,6 +107,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
           {"cpu_s_per_sim_s", cpu / (steps * m.dt)},
           {"pairs_per_step", double(after.pair_checks - before.pair_checks) / steps},
           {"neighbour_rebuilds", after.neighbour_rebuilds - before.neighbour_rebuilds},
+          {"drift_measurements", after.drift_measurements - before.drift_measurements},
           {"stage_fraction", stage_fractions(sim.times())},
           {"build", nlohmann::json::parse(build_info_json("rodbead bench", {"core"}))["identity"]}};
 }

@@ -120,12 +120,59 @@ void index_pairs_by_sphere(const Spheres& s, NeighbourList& list) {
   }
 }
 
+// The pair (first, second) in the previous list, or -1.
+std::int32_t previous_pair(const NeighbourList::Previous& old, const SpherePair& p) {
+  for (int k = old.pair_start[p.first]; k < old.pair_start[p.first + 1]; ++k) {
+    const std::int32_t q = old.pair_index[k];
+    const SpherePair& o = old.pairs[q];
+    if (o.first == p.first && o.second == p.second && o.shift_x == p.shift_x &&
+        o.shift_y == p.shift_y)
+      return q;
+  }
+  return -1;
+}
+
+// After a rebuild that the drift asked for: a pair the previous list had keeps its last test and
+// its due step (both hold whatever the list), a new pair is tested at `now`.
+void carry_pair_tests(NeighbourList& list, std::int64_t now) {
+  NeighbourList::Previous& old = list.previous;
+  old.due.resize(old.pairs.size());
+  for (std::size_t q = 0; q < old.pairs.size(); ++q)
+    old.due[q] = list.pair_schedule.due_step(std::int32_t(q));
+  list.pair_test.resize(list.pairs.size());
+  list.pair_schedule.refile(list.pairs.size(), now, [&](std::size_t p) {
+    const std::int32_t q = previous_pair(old, list.pairs[p]);
+    if (q < 0) {
+      list.pair_test[p] = {now, -1.0, 0.0};
+      return now;
+    }
+    list.pair_test[p] = old.pair_test[std::size_t(q)];
+    return old.due[std::size_t(q)];
+  });
+}
+
+// The bound on every body's horizontal speed from now on while it flies freely; a rider's
+// friction can change its speed by the rider friction allowance before it lifts off.
 double fastest_horizontal_speed(const NeighbourList& list, const State& state, const Spheres& s) {
   double fastest = 0;
   const int bodies = int(state.rods.size() + state.beads.size());
   for (int b = 0; b < bodies; ++b)
-    fastest = std::max(fastest, horizontal_speed_bound(list, state, s, b));
+    fastest =
+        std::max(fastest, horizontal_speed_bound(list, state, s, b) +
+                              (list.riding[std::size_t(b)] ? list.rider_friction_allowance : 0.0));
   return fastest;
+}
+
+// The largest horizontal move of any sphere since the build (mm), measured.
+double measured_drift(const Spheres& s, const NeighbourList& list) {
+  double largest = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Centre c = s.centre(i);
+    const Centre& b = list.build_centre[i];
+    const double dx = c[0] - b[0], dy = c[1] - b[1];
+    largest = std::max(largest, dx * dx + dy * dy);
+  }
+  return std::sqrt(largest);
 }
 
 } // namespace
@@ -164,30 +211,50 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
   list.riding.assign(model.rod_count + model.bead_count, 0);
 }
 
-bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& s,
-                            NeighbourList& list, std::int64_t now) {
+ListRefresh refresh_neighbour_list(const Model& model, const State& state, const Spheres& s,
+                                   NeighbourList& list, std::int64_t now) {
   list.drift += list.horizontal_speed * model.dt * kBoundMargin;
   if (list.built && !list.stale && list.drift <= 0.5 * list.skin)
-    return false;
+    return ListRefresh::kept;
+  // The bound takes the fastest sphere's speed as if it had kept it since the build; the spheres'
+  // real moves are mostly far smaller. Measuring them costs a few steps' work, a rebuild hundreds.
+  if (list.built && !list.stale) {
+    const double moved = measured_drift(s, list) * kBoundMargin + kRoundoff;
+    if (moved <= kRemeasuredDrift * 0.5 * list.skin) {
+      list.drift = moved;
+      list.horizontal_speed = fastest_horizontal_speed(list, state, s) * kBoundMargin;
+      return ListRefresh::measured;
+    }
+  }
   double r_max = 0;
   list.build_centre.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     r_max = std::max(r_max, s.radius(i));
     list.build_centre[i] = s.centre(i);
   }
+  const bool carry = list.built && !list.stale;
+  if (carry) {
+    std::swap(list.pairs, list.previous.pairs);
+    std::swap(list.pair_start, list.previous.pair_start);
+    std::swap(list.pair_index, list.previous.pair_index);
+    std::swap(list.pair_test, list.previous.pair_test);
+  }
   const Grid grid = make_grid(list, 2 * r_max + list.skin);
   bin_spheres(s, grid, list);
   collect_pairs(s, grid, list);
   index_pairs_by_sphere(s, list);
-  list.horizontal_speed = fastest_horizontal_speed(list, state, s);
+  list.horizontal_speed = fastest_horizontal_speed(list, state, s) * kBoundMargin;
   list.check_anchor.clear();
   for (std::size_t i = 0; model.check_schedule && i < s.size(); ++i)
     list.check_anchor.insert(list.check_anchor.end(), list.build_centre[i].c,
                              list.build_centre[i].c + 2);
   list.drift = 0;
-  // Each pair is tested at `now` before any use of its record.
-  list.pair_test.assign(list.pairs.size(), NeighbourList::PairTest{now, -1.0, 0.0});
-  list.pair_schedule.reset(list.pairs.size(), now);
+  if (carry) {
+    carry_pair_tests(list, now);
+  } else { // each pair is tested at `now` before any use of its record
+    list.pair_test.assign(list.pairs.size(), NeighbourList::PairTest{now, -1.0, 0.0});
+    list.pair_schedule.reset(list.pairs.size(), now);
+  }
   // The walls' schedules do not depend on the list: they carry over a rebuild that the drift
   // asks for, and start anew only when the State was changed from outside.
   if (!list.built || list.stale) {
@@ -198,7 +265,7 @@ bool refresh_neighbour_list(const Model& model, const State& state, const Sphere
   }
   list.built = true;
   list.stale = false;
-  return true;
+  return ListRefresh::rebuilt;
 }
 
 void touch_body(const State& state, const Spheres& s, NeighbourList& list, int body,

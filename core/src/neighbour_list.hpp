@@ -11,7 +11,12 @@
 //    the build. That is not measured sphere by sphere every step (an O(N) pass): `drift` bounds
 //    it, growing each step by the largest horizontal speed any sphere can have (taken at the
 //    build and raised whenever a contact changes a velocity) times dt, plus the largest move of
-//    the overlap projection. The list is rebuilt when the bound passes half the skin. A rod
+//    the overlap projection. When the bound passes half the skin, the spheres' moves since the
+//    build are measured (an O(N) pass, but rare): the bound takes the fastest sphere's speed as
+//    if it had kept it throughout, and the real moves are often smaller, so the list is kept and
+//    the bound starts again from the measured moves unless they pass 0.8 of half the skin. A
+//    rebuild keeps, for every pair it had, its last test and its due step (the schedules below
+//    hold whatever the list), so only the pairs new to the list are tested at once. A rod
 //    sphere's velocity relative to the rod's centre is s_k (L x a) / I_perp, with the angular
 //    momentum L constant in free flight; its horizontal part is at most
 //    s_k (|L_z| + |a_z| |L_xy|) / I_perp, and |a_z| is bounded by the gap (the rod's end spheres
@@ -90,6 +95,14 @@ struct NeighbourList {
   };
   std::vector<PairTest> pair_test;
   double dt = 0;
+  // The list before the last rebuild, whose pairs that are still listed keep their last test and
+  // their due step (a rebuild that the drift asks for changes no velocity and moves no sphere).
+  struct Previous {
+    std::vector<SpherePair> pairs;
+    std::vector<std::int32_t> pair_start, pair_index;
+    std::vector<PairTest> pair_test;
+    std::vector<std::int64_t> due;
+  } previous;
 
   // Riders: beads resting on a plate (their last contact, lone and perfectly inelastic, left them
   // moving with it). Their plate test runs at every step from this list instead of the wheel,
@@ -109,11 +122,13 @@ struct NeighbourList {
 
 void init_neighbour_list(const Model& model, NeighbourList& list);
 // Adds this step's flight to the drift bound and rebuilds the Verlet list when the bound passes
-// half the skin (or when stale); a rebuild schedules every pair test for step `now`, and every
-// wall test too when stale or at the first build.
-// Returns true when it rebuilt.
-bool refresh_neighbour_list(const Model& model, const State& state, const Spheres& spheres,
-                            NeighbourList& list, std::int64_t now);
+// half the skin (or when stale). A rebuild keeps the last test and the schedule of every pair it
+// had and schedules the new pairs' tests for step `now`; when stale or at the first build, every
+// pair test and every wall test is due at `now`.
+// What a refresh did: nothing, measured the spheres' moves (and kept the list), or rebuilt.
+enum class ListRefresh { kept, measured, rebuilt };
+ListRefresh refresh_neighbour_list(const Model& model, const State& state, const Spheres& spheres,
+                                   NeighbourList& list, std::int64_t now);
 // A contact changed body `body`'s velocity by speed_change (|dv| + |dw| times the largest sphere
 // offset) and moved its spheres by at most `jump` at step `now`: its pairs' last tests are
 // carried forward, its wall tests are due at the next step, and the horizontal speed bound takes
@@ -125,6 +140,10 @@ void touch_body(const State& state, const Spheres& spheres, NeighbourList& list,
 // positions' updates round at 1e-16 relative), and the round-off of unwrapped positions per step.
 inline constexpr double kBoundMargin = 1 + 1e-9;
 inline constexpr double kRoundoff = 1e-12; // mm
+// When the drift bound passes half the skin, the spheres' moves are measured; the list is rebuilt
+// only when they pass this fraction of half the skin (else the bound starts again from them, and
+// would soon be measured again).
+inline constexpr double kRemeasuredDrift = 0.8;
 
 // Length of a horizontal vector, for the bounds (std::hypot's care for overflow is not needed
 // here and costs a library call; the bounds' 1e-9 margin covers the difference in rounding).

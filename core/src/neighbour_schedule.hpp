@@ -5,6 +5,7 @@
 // Items due more than kFine steps ahead are filed under the multiple of kCoarse at or before
 // their step (tested a little early, never late): filing then writes to a few dozen slots
 // whose ends stay in cache, instead of scattering over all of them.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -29,6 +30,18 @@ public:
     for (std::size_t i = 0; i < items; ++i)
       slot[i] = std::int32_t(i);
   }
+  // Files each of `items` under due(item), a step in [now, now + kHorizon] (when the items are
+  // renumbered: a rebuilt neighbour list keeps the schedules of the pairs it had).
+  template <class F> void refile(std::size_t items, std::int64_t now, F due) {
+    slots_.resize(kSlots);
+    for (auto& slot : slots_)
+      slot.clear();
+    due_step_.resize(items);
+    for (std::size_t i = 0; i < items; ++i)
+      file(std::int32_t(i), std::clamp(due(i), now, now + kHorizon));
+  }
+  // The step at which `item` is due.
+  std::int64_t due_step(std::int32_t item) const { return due_step_[std::size_t(item)]; }
   // Takes `item` off the wheel (its entries become stale) until it is brought forward again.
   void cancel(std::int32_t item) { due_step_[std::size_t(item)] = INT64_MAX; }
   // Files `item` under step `step` if that is earlier than its current due step.

@@ -49,15 +49,23 @@ struct Workspace {
 
 namespace {
 
+// Adds a stage's seconds, times `weight`, to its sum in StageTimes: kSampleEvery in a sampled
+// step, 1 for a stage timed at every step, 0 (the clock not read) otherwise.
 class StageTimer {
 public:
-  explicit StageTimer(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
+  StageTimer(double& sink, double weight) : sink_(sink), weight_(weight) {
+    if (weight_ > 0)
+      start_ = std::chrono::steady_clock::now();
+  }
   ~StageTimer() {
-    sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (weight_ > 0)
+      sink_ += weight_ *
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
 
 private:
   double& sink_;
+  double weight_;
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -168,17 +176,17 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
 
 // Stages 6-9: impulses, noise, overlap projection, rescheduling, and their diagnostics.
 void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_z,
-             StageTimes& times) {
+             StageTimes& times, double timed) {
   SolveReport report;
   double overlap = 0;
   ws.touched.clear();
   {
-    StageTimer t(times.solve);
+    StageTimer t(times.solve, timed);
     resolve_lone_plate_contacts(m, s, ws, base_z, lid_z, report, overlap);
   }
   collect_touched(m, s, ws);
   {
-    StageTimer t(times.solve);
+    StageTimer t(times.solve, timed);
     const SolveReport general =
         solve_contacts(m, s, ws.contacts, ws.contact_order, m.base_velocity(s.time), ws.solver);
     report.sweeps = std::max(report.sweeps, general.sweeps);
@@ -186,11 +194,11 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
     report.energy_clamps += general.energy_clamps;
   }
   {
-    StageTimer t(times.noise);
+    StageTimer t(times.noise, timed);
     s.work.noise_draws += apply_plate_noise(m, s, ws.contacts, ws.solver.approach_speed, ws.noise);
   }
   {
-    StageTimer t(times.projection);
+    StageTimer t(times.projection, timed);
     overlap = std::max(overlap, project_overlaps(m, s, ws.contacts, ws.contact_order, base_z, lid_z,
                                                  m.position_sweeps, ws.projection));
   }
@@ -201,7 +209,7 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   d.contact_steps += ws.contacts.size() + ws.lone_plate.size();
   d.energy_clamps += report.energy_clamps;
   s.work.solver_sweeps += std::uint64_t(report.sweeps);
-  StageTimer t(times.neighbours);
+  StageTimer t(times.neighbours, timed);
   reschedule(m, s, ws);
 }
 
@@ -259,28 +267,30 @@ void Simulator::step() {
   const Model& m = model_;
   State& s = state_;
   Workspace& ws = *ws_;
+  const double timed = s.step % StageTimes::kSampleEvery ? 0.0 : double(StageTimes::kSampleEvery);
   {
-    StageTimer t(times_.free_flight);
+    StageTimer t(times_.free_flight, timed);
     fly(m, s);
   }
   s.step += 1;
   s.time = double(s.step) * m.dt; // no accumulated round-off in the plate phase
   const double base_z = m.base_height(s.time), lid_z = base_z + m.gap;
   {
-    StageTimer t(times_.spheres);
+    StageTimer t(times_.spheres, timed);
     update_spheres(m, s, ws.spheres);
   }
   {
-    StageTimer t(times_.neighbours);
-    if (refresh_neighbour_list(m, s, ws.spheres, ws.neighbours, s.step))
-      ++s.work.neighbour_rebuilds;
+    StageTimer t(times_.neighbours, 1.0); // rebuilds are rare: timed at every step
+    const ListRefresh refresh = refresh_neighbour_list(m, s, ws.spheres, ws.neighbours, s.step);
+    s.work.neighbour_rebuilds += refresh == ListRefresh::rebuilt;
+    s.work.drift_measurements += refresh == ListRefresh::measured;
   }
   {
-    StageTimer t(times_.narrow_phase);
+    StageTimer t(times_.narrow_phase, timed);
     detect(m, s, ws, base_z, lid_z);
   }
   if (!ws.contacts.empty() || !ws.lone_plate.empty())
-    resolve(m, s, ws, base_z, lid_z, times_);
+    resolve(m, s, ws, base_z, lid_z, times_, timed);
   ++s.diagnostics.steps;
 }
 

@@ -63,12 +63,13 @@ TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
   init_spheres(m, spheres, s.step);
   init_neighbour_list(m, list);
   update_spheres(m, s, spheres);
-  ASSERT_TRUE(refresh_neighbour_list(m, s, spheres, list, 0));
+  ASSERT_EQ(refresh_neighbour_list(m, s, spheres, list, 0), ListRefresh::rebuilt);
   for (auto& p : s.beads.position)
     p += 0.45 * m.neighbour_skin * Vec3(u(rng) - 0.5, u(rng) - 0.5, 0).normalized() +
          Vec3(0, 0, 0.4 * (u(rng) - 0.5));
   update_spheres(m, s, spheres);
-  ASSERT_FALSE(refresh_neighbour_list(m, s, spheres, list, 0)); // every body is at rest
+  // every body is at rest
+  ASSERT_EQ(refresh_neighbour_list(m, s, spheres, list, 0), ListRefresh::kept);
   std::vector<Contact> contacts;
   ContactOrder order;
   ContactScratch scratch;
@@ -128,6 +129,12 @@ TEST(NeighbourList, SchedulesMissNoContact) {
     EXPECT_GT(sim.state().diagnostics.contact_steps, 10000u) << boundary;
     const double spheres = double(m.rod_count * m.rod.radius.size() + m.bead_count);
     EXPECT_LT(double(work.plate_checks), 0.5 * spheres * 4000) << boundary;
+    // Both ways a drift bound past half the skin is dealt with ran: rebuilds that keep the
+    // tests of the pairs they had, and measured moves that kept the list. (Checked to fail:
+    // misses over the four cases with a kept pair's due step 40 steps late, 4,600-14,400; with
+    // the measured moves halved, 36,000-46,000.)
+    EXPECT_GT(work.neighbour_rebuilds, 2u) << boundary;
+    EXPECT_GT(work.drift_measurements, 0u) << boundary;
   }
 }
 

@@ -16,8 +16,12 @@ struct NumericalError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Seconds spent in each stage of the step, summed since construction.
+// Seconds spent in each stage of the step since construction, estimated: a stage is timed in one
+// step of kSampleEvery and counted kSampleEvery times (the clock costs about 30 ns a reading, a
+// few per cent of a bead bed's step if read around every stage of every step), except the
+// neighbour list's refresh, timed at every step since its rebuilds are rare and costly.
 struct StageTimes {
+  static constexpr std::int64_t kSampleEvery = 16;
   double free_flight = 0, spheres = 0, neighbours = 0, narrow_phase = 0, solve = 0, noise = 0,
          projection = 0;
   double total() const {

@@ -46,7 +46,8 @@ struct WorkCounters {
   std::uint64_t rod_flights = 0, bead_flights = 0;
   std::uint64_t pair_checks = 0, plate_checks = 0, lid_checks = 0, boundary_checks = 0;
   std::uint64_t neighbour_rebuilds = 0, noise_draws = 0, solver_sweeps = 0;
-  std::uint64_t schedule_misses = 0; // counted only with Model::check_schedule
+  std::uint64_t drift_measurements = 0; // the list's drift bound measured instead of a rebuild
+  std::uint64_t schedule_misses = 0;    // counted only with Model::check_schedule
 };
 
 struct State {
