@@ -68,6 +68,12 @@ inline bool restitutes(const Model& model, const Material& material, double appr
 double solve_isolated_contact(const Model& model, State& state, const Contact& contact,
                               double wall_velocity, SolveReport& report);
 
+// Resolves the riders' resting contacts (contacts.hpp), bead by bead: what solve_isolated_contact
+// and project_isolated_contact do for a plate contact without a restitution phase, with the
+// sphere-on-plane K written out. Each bead is brought to the current step first.
+void solve_resting_contacts(const Model& model, State& state, Spheres& spheres,
+                            const std::vector<RestingContact>& resting, double wall_velocity);
+
 // Scratch of the overlap projection: per-body corrections of one Jacobi sweep.
 struct ProjectionWorkspace {
   struct Correction {

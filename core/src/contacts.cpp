@@ -106,23 +106,22 @@ std::int64_t plate_wait(const Model& m, double gap, double rate, double accel) {
   return steps_to_reach(gap, rate_per_step, std::max(accel, 0.0) * m.dt * m.dt * kBoundMargin);
 }
 
-// Tests sphere i against the base, the lid and the lateral wall the scene has; returns the steps
-// until its next test. A lone plate contact of a bead (no pair contact in `in_pair_contact`, one
-// plate, no lateral wall) goes to `lone` (when given), every other contact to `out`.
-std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const WallBounds& w,
-                        std::vector<Contact>& out, std::vector<Contact>* lone = nullptr,
-                        const std::vector<char>* in_pair_contact = nullptr) {
-  const Centre c = s.centre(i);
-  const double r = s.radius(i);
-  const std::int32_t id = std::int32_t(i), body = s.body(i);
+// Tests bead sphere i (centre c) against the base and the lid; returns the steps until its next
+// plate test (1 when touching). A lone plate contact (no pair contact in `in_pair_contact`, one
+// plate, no lateral wall) goes to `lone` (when given), any other to `out`.
+std::int64_t test_bead_plates(const Model& m, const Spheres& s, std::size_t i, const Centre& c,
+                              const WallBounds& w, std::vector<Contact>& out,
+                              std::vector<Contact>* lone,
+                              const std::vector<char>* in_pair_contact) {
+  const double r = s.bead_radius;
   const double below = c[2] - r - w.base_z;
   const double above = m.lid ? w.lid_z - c[2] - r : std::numeric_limits<double>::infinity();
-  bool touching = false;
-  std::vector<Contact>& plates = lone && m.periodic() && !s.is_rod_sphere(i) &&
-                                         !(*in_pair_contact)[std::size_t(body)] &&
+  std::vector<Contact>& plates = lone && m.periodic() &&
+                                         !(*in_pair_contact)[std::size_t(s.body(i))] &&
                                          !(below < 0 && above < 0)
                                      ? *lone
                                      : out;
+  bool touching = false;
   if (below < 0) {
     plates.push_back(plate_contact(m, s, i, true, c, w.base_z, below));
     touching = true;
@@ -131,18 +130,60 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
     plates.push_back(plate_contact(m, s, i, false, c, w.lid_z, above));
     touching = true;
   }
-  // A touching sphere is tested again at the next step. Otherwise, below: g'' = -gravity -
-  // (plate acceleration) - (sphere's about its centre); above, the lid accelerates the same way
-  // and gravity opens the gap. The sphere's vertical velocity u and the plates' velocity enter
-  // with their signs.
-  std::int64_t wait = 1;
-  if (!touching) {
-    const double u = s.vertical_velocity(i), wobble = s.wobble(i);
-    wait = plate_wait(m, below, u - w.plate_velocity, w.gravity + w.plate_accel + wobble);
-    if (m.lid)
-      wait = std::min(
-          wait, plate_wait(m, above, w.plate_velocity - u, w.plate_accel - w.gravity + wobble));
+  if (touching)
+    return 1;
+  // Below: g'' = -gravity - (plate acceleration); above, the lid accelerates the same way and
+  // gravity opens the gap. The bead's vertical velocity u and the plates' velocity enter with
+  // their signs.
+  const double u = s.bead_vertical_velocity(i);
+  std::int64_t wait = plate_wait(m, below, u - w.plate_velocity, w.gravity + w.plate_accel);
+  if (m.lid)
+    wait = std::min(wait, plate_wait(m, above, w.plate_velocity - u, w.plate_accel - w.gravity));
+  return wait;
+}
+
+// Tests every rod sphere against the base and the lid, at every step: a rod's spheres are all
+// within a few tenths of a millimetre of a plate, and testing them all, rod by rod, costs less than
+// scheduling them. A rod is skipped when its lowest sphere bottom and highest sphere top, taken
+// over the spheres that can be extreme (Spheres::rod_extremes), are clear of both plates.
+void test_rod_plates(const Model& m, const Spheres& s, const WallBounds& w,
+                     std::vector<Contact>& out) {
+  const std::size_t per_rod = s.per_rod;
+  const double lid_z = m.lid ? w.lid_z : std::numeric_limits<double>::infinity();
+  for (std::size_t rod = 0; rod < s.rod_count; ++rod) {
+    const SphereCentre* sphere = &s.rod_centre[rod * per_rod];
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (const std::int32_t k : s.rod_extremes) {
+      lowest = std::min(lowest, sphere[k].z - sphere[k].radius);
+      highest = std::max(highest, sphere[k].z + sphere[k].radius);
+    }
+    if (lowest >= w.base_z && highest <= lid_z)
+      continue;
+    for (std::size_t k = 0; k < per_rod; ++k) {
+      const Centre c{{sphere[k].x, sphere[k].y, sphere[k].z}};
+      const double below = c[2] - sphere[k].radius - w.base_z;
+      const double above = lid_z - c[2] - sphere[k].radius;
+      if (below < 0)
+        out.push_back(plate_contact(m, s, rod * per_rod + k, true, c, w.base_z, below));
+      if (above < 0)
+        out.push_back(plate_contact(m, s, rod * per_rod + k, false, c, w.lid_z, above));
+    }
   }
+}
+
+// Tests sphere i against the walls the wheel schedules: the base and the lid for a bead (a rod's
+// spheres have test_rod_plates), the lateral wall the scene has for any sphere; returns the
+// steps until its next test. Plate contacts go as in test_bead_plates.
+std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const WallBounds& w,
+                        std::vector<Contact>& out, std::vector<Contact>* lone = nullptr,
+                        const std::vector<char>* in_pair_contact = nullptr) {
+  const Centre c = s.centre(i);
+  const double r = s.radius(i);
+  const std::int32_t id = std::int32_t(i), body = s.body(i);
+  bool touching = false;
+  std::int64_t wait = TimingWheel::kHorizon;
+  if (!s.is_rod_sphere(i))
+    wait = test_bead_plates(m, s, i, c, w, out, lone, in_pair_contact);
   if (!m.periodic()) {
     const Vec3 v = s.body_velocity(i);
     const double swing = s.swing(i);
@@ -173,24 +214,24 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
 }
 
 // The riders' plate tests (neighbour_list.hpp): a rider still touching its plate, and nothing
-// else, gives a lone plate contact; one that has lifted off or touches a sphere leaves the
-// riders and is tested from the wheel at this step. Returns the number tested.
-std::uint64_t test_riders(const Model& m, const Spheres& s, NeighbourList& list,
-                          const WallBounds& w, std::int64_t now, const std::vector<char>& paired,
-                          std::vector<Contact>& lone) {
+// else, gives a resting contact; one that has lifted off or touches a sphere leaves the riders
+// and is tested from the wheel at this step. Returns the number tested.
+std::uint64_t test_riders(const Spheres& s, NeighbourList& list, const WallBounds& w,
+                          std::int64_t now, const std::vector<char>& paired,
+                          std::vector<RestingContact>& resting) {
   std::size_t kept = 0;
+  const double r = s.bead_radius;
   for (const std::int32_t i : list.riders) {
     const std::int32_t body = s.body(std::size_t(i));
     const Centre c = s.centre(std::size_t(i));
-    const double r = s.radius(std::size_t(i));
-    const bool base = list.riding[std::size_t(body)] > 0;
-    const double gap = base ? c[2] - r - w.base_z : w.lid_z - c[2] - r;
+    const std::int8_t side = list.riding[std::size_t(body)];
+    const double gap = side > 0 ? c[2] - r - w.base_z : w.lid_z - c[2] - r;
     if (paired[std::size_t(body)] || !(gap < 0)) {
       list.riding[std::size_t(body)] = 0;
       list.wall_schedule.bring_forward(i, now);
       continue;
     }
-    lone.push_back(plate_contact(m, s, std::size_t(i), base, c, base ? w.base_z : w.lid_z, gap));
+    resting.push_back({std::int32_t(std::size_t(i) - s.rod_spheres), side, gap});
     list.riders[kept++] = i;
   }
   const std::uint64_t tested = list.riders.size();
@@ -260,6 +301,7 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
   }
   for (std::size_t i = 0; i < s.size(); ++i)
     test_walls(m, s, i, w, all);
+  test_rod_plates(m, s, w, all);
   const std::size_t total = all.size();
   return misses + (total > found ? total - found : 0);
 }
@@ -268,10 +310,11 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
 
 void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double base_z,
                    double lid_z, std::int64_t now, std::vector<Contact>& contacts,
-                   std::vector<Contact>& lone_plate, ContactOrder& order, ContactScratch& scratch,
-                   ContactCounts& counts) {
+                   std::vector<Contact>& lone_plate, std::vector<RestingContact>& resting,
+                   ContactOrder& order, ContactScratch& scratch, ContactCounts& counts) {
   contacts.clear();
   lone_plate.clear();
+  resting.clear();
   counts.pair_checks += list.pair_schedule.for_due(
       now, [&](std::int32_t p) { return test_pair(m, s, list, p, now, contacts); });
   std::vector<char>& paired = scratch.in_pair_contact;
@@ -281,8 +324,11 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   const WallBounds w{base_z, lid_z, m.base_velocity(double(now) * m.dt),
                      m.amplitude * m.omega() * m.omega(), m.gravity};
   const std::size_t pairs = contacts.size();
-  const std::uint64_t ridden = test_riders(m, s, list, w, now, paired, lone_plate);
-  const std::uint64_t tested = ridden + list.wall_schedule.for_due(now, [&](std::int32_t i) {
+  test_rod_plates(m, s, w, contacts);
+  const std::uint64_t ridden = test_riders(s, list, w, now, paired, resting);
+  std::uint64_t bead_tests = ridden;
+  const std::uint64_t wall_tests = list.wall_schedule.for_due(now, [&](std::int32_t i) {
+    bead_tests += !s.is_rod_sphere(std::size_t(i));
     return test_walls(m, s, std::size_t(i), w, contacts, &lone_plate, &paired);
   });
   for (std::size_t i = 0; i < pairs; ++i)
@@ -297,13 +343,18 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
     list.stale |= too_deep(contacts[i]);
   for (const Contact& c : lone_plate)
     list.stale |= too_deep(c);
-  counts.plate_checks += tested;
+  for (const RestingContact& c : resting)
+    list.stale |= c.gap < -s.tilt_tolerance;
+  // Plate tests: the beads' and one per rod; lateral-wall tests: every sphere's from the wheel.
+  const std::uint64_t plate_tests = bead_tests + s.rod_count;
+  counts.plate_checks += plate_tests;
   if (m.lid)
-    counts.lid_checks += tested;
+    counts.lid_checks += plate_tests;
   if (!m.periodic())
-    counts.boundary_checks += tested;
+    counts.boundary_checks += wall_tests;
   if (m.check_schedule)
-    counts.schedule_misses += schedule_misses(m, s, list, w, contacts.size() + lone_plate.size());
+    counts.schedule_misses +=
+        schedule_misses(m, s, list, w, contacts.size() + lone_plate.size() + resting.size());
   order_contacts(m, contacts, order, scratch);
 }
 

@@ -37,6 +37,15 @@ struct Contact {
   Vec3 shift_b; // periodic shift that brings body b next to a (zero for walls)
 };
 
+// A rider's contact with its plate (neighbour_list.hpp): a bead resting on the base (side 1) or
+// the lid (side -1), touching nothing else, with its surface gap (mm, negative). It needs no
+// Contact record: the normal is the plate's, the material bead-wall.
+struct RestingContact {
+  std::int32_t bead; // index among the beads
+  std::int8_t side;
+  double gap;
+};
+
 struct ContactCounts {
   std::uint64_t pair_checks = 0, plate_checks = 0, lid_checks = 0, boundary_checks = 0;
   std::uint64_t schedule_misses = 0; // with Model::check_schedule: contacts the schedule skipped
@@ -64,11 +73,12 @@ struct ContactScratch {
 // touching the base or the lid and nothing else this step (in a box without a lateral wall),
 // which go to `lone_plate` (cleared first). Most contacts of a vibrated bed are those: beads
 // resting on a plate, touching it at every step of the part of the cycle in which it pushes them,
-// and their own list spares them the general bookkeeping. base_z and lid_z are the plate heights
-// now.
+// and their own list spares them the general bookkeeping. The riders' contacts, lone plate
+// contacts of beads already resting, go to `resting` (cleared first). base_z and lid_z are the
+// plate heights now.
 void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& list, double base_z,
                    double lid_z, std::int64_t now, std::vector<Contact>& contacts,
-                   std::vector<Contact>& lone_plate, ContactOrder& order, ContactScratch& scratch,
-                   ContactCounts& counts);
+                   std::vector<Contact>& lone_plate, std::vector<RestingContact>& resting,
+                   ContactOrder& order, ContactScratch& scratch, ContactCounts& counts);
 
 } // namespace rodbead

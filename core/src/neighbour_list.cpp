@@ -207,6 +207,10 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
                                model.gravity * double(TimingWheel::kHorizon) * model.dt +
                                list.rider_friction_allowance;
   list.rider_allowance = list.rider_allowance_speed * model.dt * kBoundMargin;
+  const double resting_approach =
+      (model.gravity + model.amplitude * model.omega() * model.omega()) * model.dt;
+  list.riders_allowed =
+      model.bead_wall.e == 0 || model.restitution_threshold > 1.01 * resting_approach + 1e-9;
   list.riders.clear();
   list.riding.assign(model.rod_count + model.bead_count, 0);
 }
@@ -258,7 +262,8 @@ ListRefresh refresh_neighbour_list(const Model& model, const State& state, const
   // The walls' schedules do not depend on the list: they carry over a rebuild that the drift
   // asks for, and start anew only when the State was changed from outside.
   if (!list.built || list.stale) {
-    list.wall_schedule.reset(s.size(), now);
+    // In a periodic box a rod's spheres have no wall but the plates, tested every step.
+    list.wall_schedule.reset(s.size(), now, list.periodic ? s.rod_spheres : 0);
     for (const std::int32_t i : list.riders) // every sphere is tested from the wheel now
       list.riding[std::size_t(s.body(std::size_t(i)))] = 0;
     list.riders.clear();
@@ -288,7 +293,8 @@ void touch_body(const State& state, const Spheres& s, NeighbourList& list, int b
       last = {now, gap, closing};
       list.pair_schedule.bring_forward(p, now, gap < 0 ? 1 : steps_to_close(gap, closing));
     }
-    list.wall_schedule.bring_forward(std::int32_t(i), now + 1);
+    if (!list.periodic || i >= s.rod_spheres)
+      list.wall_schedule.bring_forward(std::int32_t(i), now + 1);
   }
   list.horizontal_speed =
       std::max(list.horizontal_speed, horizontal_speed_bound(list, state, s, body) * kBoundMargin);

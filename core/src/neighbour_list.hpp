@@ -45,12 +45,14 @@
 //    body, and when a bead starts to ride its pairs are carried forward with it once; then its
 //    contacts while it rides need not touch its pairs, and its plate test runs from the riders'
 //    list at every step. The horizontal speed bound takes the friction part when it starts.
-//    A sphere's plate tests use the quadratic bound g(t) >= g + u t - A t^2 / 2, with u the
-//    signed rate at which the gap opens now (the sphere's vertical velocity against the plate's)
-//    and A the largest closing acceleration: gravity, the plates' a0 (2 pi f)^2 and the sphere's
-//    |s_k| |omega|^2 about its rod's centre; the lateral wall's test is linear in the sphere's
-//    horizontal speed bound. A pair or wall is therefore tested in every step in which it could
-//    overlap, and the set of contacts found is exactly that of testing everything every step:
+//    A bead's plate tests use the quadratic bound g(t) >= g + u t - A t^2 / 2, with u the
+//    signed rate at which the gap opens now (the bead's vertical velocity against the plate's)
+//    and A the largest closing acceleration: gravity and the plates' a0 (2 pi f)^2. A rod's
+//    spheres are not scheduled against the plates: with the paper's gap (1.2 mm) and tail
+//    spheres (1.1 mm) they are never more than a few tenths of a millimetre from one, and testing
+//    every rod at every step (contacts.cpp) costs less. The lateral wall's test is linear in the
+//    sphere's horizontal speed bound. A pair or wall is therefore tested in every step in which it
+//    could overlap, and the set of contacts found is exactly that of testing everything every step:
 //    results do not depend on the schedule (check_schedule in Model verifies it, and a test reads
 //    the count of misses).
 #include <cmath>
@@ -113,6 +115,10 @@ struct NeighbourList {
   double rider_allowance = 0;          // mm per step
   double rider_allowance_speed = 0;    // the same in mm/s
   double rider_friction_allowance = 0; // mm/s
+  // Whether beads may ride: a rider's contacts must have no restitution phase, so the approach
+  // speed a resting contact builds up in a step, at most (g + a0 (2 pi f)^2) dt, must be below
+  // the restitution threshold (or e = 0).
+  bool riders_allowed = false;
 
   TimingWheel pair_schedule; // items: pair indices
   TimingWheel wall_schedule; // items: sphere indices

@@ -19,16 +19,16 @@ public:
   static constexpr std::int64_t kHorizon = kSlots - 1; // longest wait, in steps
   static constexpr std::int64_t kFine = 16, kCoarse = 8;
 
-  // Every one of `items` due at step `now`.
-  void reset(std::size_t items, std::int64_t now) {
+  // Every one of `items` from `first` on due at step `now`, those before it off the wheel.
+  void reset(std::size_t items, std::int64_t now, std::size_t first = 0) {
     slots_.resize(kSlots);
     for (auto& slot : slots_)
       slot.clear();
-    due_step_.assign(items, now);
+    due_step_.assign(items, INT64_MAX);
+    std::fill(due_step_.begin() + std::ptrdiff_t(std::min(first, items)), due_step_.end(), now);
     auto& slot = slots_[std::size_t(now & (kSlots - 1))];
-    slot.resize(items);
-    for (std::size_t i = 0; i < items; ++i)
-      slot[i] = std::int32_t(i);
+    for (std::size_t i = first; i < items; ++i)
+      slot.push_back(std::int32_t(i));
   }
   // Files each of `items` under due(item), a step in [now, now + kHorizon] (when the items are
   // renumbered: a rebuilt neighbour list keeps the schedules of the pairs it had).

@@ -23,8 +23,11 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
   spheres.rod_signed_offset.assign(model.rod.offset.begin(), model.rod.offset.begin() + per_rod);
   for (std::size_t k = 0; k < per_rod; ++k)
     spheres.rod_offset[k] = std::abs(model.rod.offset[k]);
-  spheres.rod_spin.assign(model.rod_count, 0.0);
-  spheres.rod_axis_rate_z.assign(model.rod_count, 0.0);
+  spheres.rod_extremes.clear();
+  for (std::size_t k = 0; k < per_rod; ++k)
+    if (k == 0 || k + 1 == per_rod || model.rod.radius[k] != model.rod.radius[k - 1] ||
+        model.rod.radius[k] != model.rod.radius[k + 1])
+      spheres.rod_extremes.push_back(std::int32_t(k));
   spheres.rod_reach = 0;
   for (double offset : spheres.rod_offset)
     spheres.rod_reach = std::max(spheres.rod_reach, offset);
@@ -61,8 +64,6 @@ void update_spheres(const Model&, const State& state, Spheres& spheres) {
     const Vec3& a = state.rods.axis[r];
     const Vec3& w = state.rods.angular_velocity[r];
     const double spin = w.norm();
-    spheres.rod_spin[r] = spin;
-    spheres.rod_axis_rate_z[r] = w.x() * a.y() - w.y() * a.x();
     const double cx = c.x(), cy = c.y(), cz = c.z(), ax = a.x(), ay = a.y(), az = a.z();
     for (std::size_t k = 0; k < per_rod; ++k, ++centre, ++swing) {
       const double s = offset[k];

@@ -19,10 +19,9 @@
 // Besides positions, the schedules of the narrow phase need a bound on how fast each sphere can
 // move while its body flies freely: the body's velocity plus, for a rod's sphere, its `swing`
 // |omega| |s_k| (s_k its offset along the axis). |omega| is constant in torque-free flight of a
-// symmetric top, so the bound holds until the body's next contact. The wall schedules also use a
-// sphere's signed vertical velocity v_z + s_k (omega x a)_z and a bound on its vertical
-// acceleration relative to its body's centre, |s_k| |omega|^2 (|d^2 a / dt^2| <= |omega|^2 for
-// a symmetric top with I_axis <= I_perp).
+// symmetric top, so the bound holds until the body's next contact. The beads' plate schedules
+// also use a bead's signed vertical velocity; the rods' spheres are tested against the plates at
+// every step (contacts.cpp).
 #include <cstdint>
 #include <vector>
 
@@ -50,8 +49,9 @@ struct Spheres {
   std::vector<double> rod_swing;         // |omega| |s_k| of each rod sphere (mm/s)
   std::vector<double> rod_offset;        // |s_k| of each of the K spheres (mm)
   std::vector<double> rod_signed_offset; // s_k of each of the K spheres (mm)
-  std::vector<double> rod_spin;          // |omega| of each rod (1/s)
-  std::vector<double> rod_axis_rate_z;   // (omega x a)_z of each rod (1/s)
+  // The spheres k of a rod that can be its lowest or highest (the ends of each run of equal
+  // radii: along a run, the height of a sphere's bottom or top is linear in k).
+  std::vector<std::int32_t> rod_extremes;
   double rod_reach = 0;                  // the largest |s_k| (mm)
   const Vec3* bead_position = nullptr;   // the State's bead positions at their anchors
   const Vec3* bead_velocity = nullptr;   // and velocities (set by update_spheres)
@@ -93,18 +93,10 @@ struct Spheres {
     return Vec3(v.x(), v.y(), v.z() - gravity * flight_time(b));
   }
   double swing(std::size_t i) const { return is_rod_sphere(i) ? rod_swing[i] : 0.0; }
-  // Vertical velocity of sphere i (mm/s) and the bound on its vertical acceleration relative to
-  // its body's centre (mm/s^2).
-  double vertical_velocity(std::size_t i) const {
-    if (!is_rod_sphere(i)) {
-      const std::size_t b = i - rod_spheres;
-      return bead_velocity[b].z() - gravity * flight_time(b);
-    }
-    const std::size_t rod = i / per_rod;
-    return rod_velocity[rod].z() + rod_signed_offset[i % per_rod] * rod_axis_rate_z[rod];
-  }
-  double wobble(std::size_t i) const {
-    return is_rod_sphere(i) ? rod_swing[i] * rod_spin[i / per_rod] : 0.0;
+  // Vertical velocity of bead sphere i (mm/s).
+  double bead_vertical_velocity(std::size_t i) const {
+    const std::size_t b = i - rod_spheres;
+    return bead_velocity[b].z() - gravity * flight_time(b);
   }
 };
 

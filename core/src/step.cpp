@@ -32,7 +32,8 @@ struct Workspace {
   Spheres spheres;
   NeighbourList neighbours;
   std::vector<Contact> contacts;
-  std::vector<Contact> lone_plate; // beads touching one plate and nothing else (contacts.hpp)
+  std::vector<Contact> lone_plate;     // beads touching one plate and nothing else (contacts.hpp)
+  std::vector<RestingContact> resting; // the riders' (neighbour_list.hpp)
   ContactOrder contact_order;
   ContactScratch contact_scratch;
   SolverWorkspace solver;
@@ -87,7 +88,7 @@ void fly(const Model& m, State& s) {
 void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z) {
   ContactCounts counts;
   find_contacts(m, ws.spheres, ws.neighbours, base_z, lid_z, s.step, ws.contacts, ws.lone_plate,
-                ws.contact_order, ws.contact_scratch, counts);
+                ws.resting, ws.contact_order, ws.contact_scratch, counts);
   s.work.pair_checks += counts.pair_checks;
   s.work.plate_checks += counts.plate_checks;
   s.work.lid_checks += counts.lid_checks;
@@ -136,28 +137,25 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
   ws.neighbours.drift += moved * kBoundMargin;
 }
 
-// Stages 6, 8 and 9 for the lone plate contacts, one bead at a time: the same closed-form impulse
-// and single move as for any isolated contact. A bead that the contact leaves moving with the
-// plate (no restitution phase) rides (neighbour_list.hpp): when it starts to, its pairs are
-// carried forward with the rider allowance; while it rides, nothing more. Any other bead joins
-// ws.touched (no other contact touches it), with its pose before.
+// Stages 6, 8 and 9 for the lone plate contacts, one bead at a time: the riders' resting contacts
+// in their own closed form; the others with the same closed-form impulse and single move as for
+// any isolated contact. A bead that its contact leaves moving with the plate (no restitution
+// phase) starts to ride (neighbour_list.hpp), when the model allows riders: its pairs are carried
+// forward with the rider allowance; while it rides, nothing more. Any other bead joins ws.touched
+// (no other contact touches it), with its pose before.
 void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double base_z,
                                  double lid_z, SolveReport& report, double& overlap) {
   const double wall_v = m.base_velocity(s.time);
   NeighbourList& list = ws.neighbours;
+  solve_resting_contacts(m, s, ws.spheres, ws.resting, wall_v);
   for (const Contact& c : ws.lone_plate) {
     const std::size_t bead = std::size_t(c.body_a) - m.rod_count;
     bring_bead_forward(ws.spheres, s, bead);
-    const bool was_riding = list.riding[std::size_t(c.body_a)] != 0;
     const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];
     const Vec3 spin = s.beads.angular_velocity[bead];
     const double approach = solve_isolated_contact(m, s, c, wall_v, report);
     overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
-    const bool resting = !restitutes(m, c.material, approach);
-    if (resting && was_riding)
-      continue;
-    if (!resting) {
-      list.riding[std::size_t(c.body_a)] = 0; // leaves the riders, if it rode
+    if (restitutes(m, c.material, approach) || !list.riders_allowed) {
       ws.touched.push_back({c.body_a, position, Vec3::Zero(), velocity, spin});
       continue;
     }
@@ -167,10 +165,7 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
                s.step);
     start_riding(s, ws.spheres, list, c.body_a, c.kind == ContactKind::base ? 1 : -1);
   }
-  std::erase_if(list.riders, [&](std::int32_t i) {
-    return list.riding[std::size_t(ws.spheres.body(std::size_t(i)))] == 0;
-  });
-  if (!ws.lone_plate.empty())
+  if (!ws.lone_plate.empty() || !ws.resting.empty())
     report.sweeps = std::max(report.sweeps, 1);
 }
 
@@ -206,7 +201,7 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
   d.unresolved_contacts += report.unresolved;
   d.max_solver_sweeps = std::max(d.max_solver_sweeps, report.sweeps);
-  d.contact_steps += ws.contacts.size() + ws.lone_plate.size();
+  d.contact_steps += ws.contacts.size() + ws.lone_plate.size() + ws.resting.size();
   d.energy_clamps += report.energy_clamps;
   s.work.solver_sweeps += std::uint64_t(report.sweeps);
   StageTimer t(times.neighbours, timed);
@@ -289,7 +284,7 @@ void Simulator::step() {
     StageTimer t(times_.narrow_phase, timed);
     detect(m, s, ws, base_z, lid_z);
   }
-  if (!ws.contacts.empty() || !ws.lone_plate.empty())
+  if (!ws.contacts.empty() || !ws.lone_plate.empty() || !ws.resting.empty())
     resolve(m, s, ws, base_z, lid_z, times_, timed);
   ++s.diagnostics.steps;
 }

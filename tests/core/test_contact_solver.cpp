@@ -30,7 +30,9 @@ std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_
   ContactScratch scratch;
   ContactCounts counts;
   std::vector<Contact> lone_plate;
-  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, lone_plate, order, scratch, counts);
+  std::vector<RestingContact> resting;
+  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, lone_plate, resting, order, scratch,
+                counts);
   SolverWorkspace ws;
   solve_contacts(m, s, contacts, order, wall_v, ws);
   SolveReport report;

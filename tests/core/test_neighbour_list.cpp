@@ -75,7 +75,9 @@ TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
   ContactScratch scratch;
   ContactCounts counts;
   std::vector<Contact> lone_plate; // none: the plates are far away
-  find_contacts(m, spheres, list, -1e3, 1e3, 0, contacts, lone_plate, order, scratch, counts);
+  std::vector<RestingContact> resting;
+  find_contacts(m, spheres, list, -1e3, 1e3, 0, contacts, lone_plate, resting, order, scratch,
+                counts);
   std::set<std::pair<int, int>> from_list;
   for (const auto& c : contacts)
     from_list.insert({c.sphere_a, c.sphere_b});
@@ -164,13 +166,15 @@ TEST(NeighbourList, WallTestFollowsAVelocityChange) {
   EXPECT_EQ(sim.state().work.schedule_misses, 0u);
 }
 
-TEST(NeighbourList, WallTestFollowsARodsTurn) {
+TEST(NeighbourList, PlateTestFollowsARodsTurn) {
   // A rod stands on its tail in a tall gap (7 mm, still plates, no gravity) and turns end over
-  // end about a horizontal axis. Its head sphere starts with no vertical velocity, so only the
-  // bound on its acceleration about the rod's centre, |s| |omega|^2, says it will come down: it
-  // reaches the base after about 190 of the 255 steps of a full schedule horizon. The contact
-  // must be found when it happens, with no list rebuild to test it anyway. (Checked to fail without
-  // the |s| |omega|^2 term: 12 misses, the contact never found.)
+  // end about a horizontal axis. Its head sphere starts with no vertical velocity and reaches
+  // the base after about 190 steps, when the rod lies flat. The contact must be found when it
+  // happens, with no list rebuild to test it anyway. (A rod's plate tests skip the rod when its
+  // extreme spheres, Spheres::rod_extremes, are clear of the plates; checked to fail with only the
+  // tail sphere as a candidate: the contact is never found. It failed in the same way when the
+  // spheres' plate tests were scheduled without the bound |s| |omega|^2 on their acceleration
+  // about the rod's centre.)
   Model m = model_with({{"rods", {{"count", 1}}},
                         {"gravity", 0},
                         {"plates", {{"gap", 7.0}, {"amplitude", 0}}},
@@ -194,8 +198,8 @@ TEST(NeighbourList, WallTestFollowsARodsTurn) {
     if (sim.state().diagnostics.contact_steps > 0)
       first_contact = i;
   }
-  EXPECT_GT(first_contact, 150)
-      << "the head met the base too early: the scene is not the one meant";
+  EXPECT_NE(first_contact, 0) << "the head's contact with the base was never found";
+  EXPECT_GT(first_contact, 150) << "the head met the base too early: not the scene meant";
   EXPECT_EQ(sim.state().work.schedule_misses, 0u);
 }
 

@@ -31,6 +31,42 @@ TEST(Plates, BeadAtRestOnStillPlateStaysAtRest) {
   EXPECT_LT(worst_speed, 1e-12);
 }
 
+TEST(Plates, SlidingBeadRollsAtFiveSeventhsOfItsSpeed) {
+  // A bead launched sliding (v0, no spin) on a still plate rests on it, so it rides
+  // (neighbour_list.hpp). Friction mu m g slows the centre and spins the bead up until the contact
+  // point sticks: for a solid sphere the slip falls at (7/2) mu g, so rolling starts at
+  // t = 2 v0 / (7 mu g) with v = 5 v0 / 7 and omega = v / r, and stays. The rider's
+  // impulses apply m g dt per step exactly, so the time is right to a step; the lever arm is
+  // r less the overlap g dt^2 / 2 = 1.2e-7 mm, which moves v and omega r by ~3e-7 relative.
+  // (Checked to fail with the lever arm of the wrong sign: the bead spins the wrong way round and
+  // its contact point never sticks.)
+  const double mu = 0.1, v0 = 20;
+  const Model m = model_with({{"beads", {{"count", 1}}},
+                              {"plates", {{"amplitude", 0.0}}},
+                              {"materials", {{"bead_wall", {{"mu", mu}}}}}});
+  State s = rodbead::testing::empty_state(m);
+  s.beads.position[0] = Vec3(20, 20, m.bead_radius);
+  s.beads.velocity[0] = Vec3(v0, 0, 0);
+  Simulator sim(m, s);
+  const double rolls_at = 2 * v0 / (7 * mu * m.gravity);
+  const int steps = int(2 * rolls_at / m.dt);
+  double stuck_at = -1;
+  for (int i = 1; i <= steps; ++i) {
+    sim.step();
+    const State& now = sim.state();
+    const double slip =
+        now.beads.velocity[0].x() - m.bead_radius * now.beads.angular_velocity[0].y();
+    if (stuck_at < 0 && std::abs(slip) < 1e-6 * v0)
+      stuck_at = now.time;
+  }
+  const State& end = sim.state();
+  EXPECT_NEAR(stuck_at, rolls_at, 1.01 * m.dt);
+  EXPECT_NEAR(end.beads.velocity[0].x(), 5 * v0 / 7, 1e-6 * v0);
+  EXPECT_NEAR(m.bead_radius * end.beads.angular_velocity[0].y(), 5 * v0 / 7, 1e-6 * v0);
+  EXPECT_NEAR(end.beads.velocity[0].y(), 0, 1e-12);
+  EXPECT_NEAR(end.beads.position[0].z(), m.bead_radius, 1e-9);
+}
+
 namespace {
 
 std::vector<double> engine_impacts(double dt, double h0, int count) {
