@@ -7,16 +7,6 @@
 namespace rodbead {
 namespace {
 
-double wrap(double x, double box) {
-  return x - box * std::floor(x / box);
-}
-
-// The multiple of the box side that brings d into [-box/2, box/2] (unwrapped coordinates can be
-// many boxes apart, but neighbours mostly are not).
-double periodic_shift(double d, double box) {
-  return std::abs(d) <= 0.5 * box ? 0.0 : -box * std::round(d / box);
-}
-
 struct Grid {
   int cells_per_side;
   double origin, cell;
@@ -36,70 +26,118 @@ Grid make_grid(const NeighbourList& list, double reach) {
   return {n, lo, (hi - lo) / n * (1 + 1e-12)};
 }
 
-int cell_coord(double v, const Grid& g, const NeighbourList& list) {
-  const double u = list.periodic ? wrap(v, list.box) : v - g.origin;
+// The sphere's coordinate v wrapped into the box (periodic) or from the grid's origin, and the
+// number of box sides taken off (0 without periodicity).
+double wrapped(double v, const Grid& g, const NeighbourList& list, std::int32_t& image) {
+  if (!list.periodic) {
+    image = 0;
+    return v - g.origin;
+  }
+  const double k = std::floor(v / list.box);
+  image = std::int32_t(k);
+  return v - list.box * k;
+}
+
+int cell_coord(double u, const Grid& g) {
   return std::clamp(int(u / g.cell), 0, g.cells_per_side - 1);
 }
 
+// Files every sphere under its cell, and copies what the pair search reads into `binned`, in
+// cell order (contiguous per cell), each cell's spheres in index order: the build is
+// deterministic.
 void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
   const int n = g.cells_per_side;
   list.cell_start.assign(std::size_t(n) * n + 1, 0);
   list.sphere_cell.resize(s.size());
-  list.cell_items.resize(s.size());
+  list.binned.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Centre& c = list.build_centre[i];
-    list.sphere_cell[i] = cell_coord(c[1], g, list) * n + cell_coord(c[0], g, list);
+    std::int32_t image_x, image_y;
+    const double x = wrapped(c[0], g, list, image_x), y = wrapped(c[1], g, list, image_y);
+    list.sphere_cell[i] = cell_coord(y, g) * n + cell_coord(x, g);
     ++list.cell_start[list.sphere_cell[i] + 1];
+    list.binned[i] = {x, y, s.radius(i), s.body(i), std::int32_t(i), image_x, image_y};
   }
   for (std::size_t c = 1; c < list.cell_start.size(); ++c)
     list.cell_start[c] += list.cell_start[c - 1];
   list.cell_fill.assign(list.cell_start.begin(), list.cell_start.end() - 1);
-  for (std::size_t i = 0; i < s.size(); ++i) // in index order: the build is deterministic
-    list.cell_items[list.cell_fill[list.sphere_cell[i]]++] = std::int32_t(i);
+  list.binned_scratch.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    list.binned_scratch[list.cell_fill[list.sphere_cell[i]]++] = list.binned[i];
+  std::swap(list.binned, list.binned_scratch);
 }
 
-// The pairs of sphere i with the spheres of `cell` (those after i when it is i's own cell); a
-// pair is kept as (lower index, higher index), with the shift on the higher.
-void add_pairs_in_cell(const Spheres& s, NeighbourList& list, int i, int cell, bool own_cell) {
-  const double ri = s.radius(i);
-  const std::int32_t body_i = s.body(i);
-  for (int k = list.cell_start[cell]; k < list.cell_start[cell + 1]; ++k) {
-    const int j = list.cell_items[k];
-    if ((own_cell && j <= i) || body_i == s.body(j))
-      continue;
-    const int first = std::min(i, j), second = std::max(i, j);
-    const Centre &a = list.build_centre[first], &b = list.build_centre[second];
-    double dx = b[0] - a[0], dy = b[1] - a[1];
-    const double sx = list.periodic ? periodic_shift(dx, list.box) : 0;
-    const double sy = list.periodic ? periodic_shift(dy, list.box) : 0;
-    dx += sx;
-    dy += sy;
-    const double reach = ri + s.radius(j);
-    const double listed = reach + list.skin;
-    if (dx * dx + dy * dy > listed * listed)
-      continue;
-    list.pairs.push_back({first, second, sx, sy, reach});
+// The pairs of the spheres of `cell` with those of `other`, whose wrapped positions are moved
+// by (wrap_x, wrap_y) box sides to lie next to `cell` (those after each sphere when `other` is
+// `cell`). A pair is kept as (lower index, higher index), with the periodic shift, a whole
+// number of box sides, to add to the higher's unwrapped centre.
+void add_cell_pairs(NeighbourList& list, int cell, int other, int wrap_x, int wrap_y) {
+  const std::vector<NeighbourList::BinnedSphere>& binned = list.binned;
+  const double box = list.box;
+  for (int ka = list.cell_start[cell]; ka < list.cell_start[cell + 1]; ++ka) {
+    const NeighbourList::BinnedSphere& a = binned[std::size_t(ka)];
+    for (int kb = other == cell ? ka + 1 : list.cell_start[other]; kb < list.cell_start[other + 1];
+         ++kb) {
+      const NeighbourList::BinnedSphere& b = binned[std::size_t(kb)];
+      if (a.body == b.body)
+        continue;
+      const double dx = b.x + wrap_x * box - a.x, dy = b.y + wrap_y * box - a.y;
+      const double reach = a.radius + b.radius, listed = reach + list.skin;
+      // (The tolerance keeps a pair that rounding in the wrapped frame would put just outside.)
+      if (dx * dx + dy * dy > listed * listed * (1 + 1e-12))
+        continue;
+      // b's unwrapped centre + (wrap + a's image - b's image) box sides is a's neighbour.
+      const int sx = wrap_x + a.image_x - b.image_x, sy = wrap_y + a.image_y - b.image_y;
+      if (a.sphere < b.sphere)
+        list.pairs.push_back({a.sphere, b.sphere, box * sx, box * sy, reach});
+      else
+        list.pairs.push_back({b.sphere, a.sphere, -box * sx, -box * sy, reach});
+    }
   }
 }
 
-// Each sphere against its own cell and half of the neighbouring ones (the other half finds it),
-// so every pair of cells is visited once (with at least 3 cells per side when periodic).
-void collect_pairs(const Spheres& s, const Grid& g, NeighbourList& list) {
+// Each cell against itself and half of its neighbours (the other half finds it), so every pair
+// of cells is visited once (with at least 3 cells per side when periodic).
+void collect_pairs(const Grid& g, NeighbourList& list) {
   static constexpr int kHalfStencil[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
   const int n = g.cells_per_side;
   list.pairs.clear();
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const int cy = list.sphere_cell[i] / n, cx = list.sphere_cell[i] - cy * n;
-    for (const auto& offset : kHalfStencil) {
-      int x = cx + offset[0], y = cy + offset[1];
-      if (list.periodic) {
-        x += x < 0 ? n : x >= n ? -n : 0;
-        y += y >= n ? -n : 0;
-      } else if (x < 0 || x >= n || y >= n) {
-        continue;
+  for (int cy = 0; cy < n; ++cy)
+    for (int cx = 0; cx < n; ++cx)
+      for (const auto& offset : kHalfStencil) {
+        int x = cx + offset[0], y = cy + offset[1], wrap_x = 0, wrap_y = 0;
+        if (list.periodic) {
+          wrap_x = x < 0 ? -1 : x >= n ? 1 : 0;
+          wrap_y = y >= n ? 1 : 0;
+          x -= wrap_x * n;
+          y -= wrap_y * n;
+        } else if (x < 0 || x >= n || y >= n) {
+          continue;
+        }
+        add_cell_pairs(list, cy * n + cx, y * n + x, wrap_x, wrap_y);
       }
-      add_pairs_in_cell(s, list, int(i), y * n + x, offset[0] == 0 && offset[1] == 0);
-    }
+}
+
+// The pairs in the order of (first sphere, second sphere): a counting sort by the first, then
+// each first sphere's few pairs by the second. The order makes carrying tests over a rebuild a
+// merge, and puts a rod's pairs with beads (whose first sphere is the rod's) together in memory.
+void sort_pairs(const Spheres& s, NeighbourList& list) {
+  std::vector<std::int32_t>& start = list.cell_fill;
+  start.assign(s.size() + 1, 0);
+  for (const SpherePair& p : list.pairs)
+    ++start[std::size_t(p.first) + 1];
+  for (std::size_t i = 1; i < start.size(); ++i)
+    start[i] += start[i - 1];
+  list.pair_scratch.resize(list.pairs.size());
+  for (const SpherePair& p : list.pairs)
+    list.pair_scratch[std::size_t(start[std::size_t(p.first)]++)] = p;
+  std::swap(list.pairs, list.pair_scratch);
+  for (std::size_t i = 1; i < list.pairs.size(); ++i) { // insertion sort: runs are short
+    const SpherePair p = list.pairs[i];
+    std::size_t k = i;
+    for (; k > 0 && list.pairs[k - 1].first == p.first && list.pairs[k - 1].second > p.second; --k)
+      list.pairs[k] = list.pairs[k - 1];
+    list.pairs[k] = p;
   }
 }
 
@@ -120,34 +158,32 @@ void index_pairs_by_sphere(const Spheres& s, NeighbourList& list) {
   }
 }
 
-// The pair (first, second) in the previous list, or -1.
-std::int32_t previous_pair(const NeighbourList::Previous& old, const SpherePair& p) {
-  for (int k = old.pair_start[p.first]; k < old.pair_start[p.first + 1]; ++k) {
-    const std::int32_t q = old.pair_index[k];
-    const SpherePair& o = old.pairs[q];
-    if (o.first == p.first && o.second == p.second && o.shift_x == p.shift_x &&
-        o.shift_y == p.shift_y)
-      return q;
-  }
-  return -1;
-}
-
 // After a rebuild that the drift asked for: a pair the previous list had keeps its last test and
-// its due step (both hold whatever the list), a new pair is tested at `now`.
+// its due step (both hold whatever the list), a new pair is tested at `now`. Both lists are in
+// (first, second) order, so matching them is a merge.
 void carry_pair_tests(NeighbourList& list, std::int64_t now) {
   NeighbourList::Previous& old = list.previous;
   old.due.resize(old.pairs.size());
   for (std::size_t q = 0; q < old.pairs.size(); ++q)
     old.due[q] = list.pair_schedule.due_step(std::int32_t(q));
   list.pair_test.resize(list.pairs.size());
+  std::size_t q = 0;
+  auto before = [](const SpherePair& x, const SpherePair& y) {
+    return x.first != y.first ? x.first < y.first : x.second < y.second;
+  };
   list.pair_schedule.refile(list.pairs.size(), now, [&](std::size_t p) {
-    const std::int32_t q = previous_pair(old, list.pairs[p]);
-    if (q < 0) {
+    const SpherePair& pair = list.pairs[p];
+    while (q < old.pairs.size() && before(old.pairs[q], pair))
+      ++q;
+    const bool kept = q < old.pairs.size() && old.pairs[q].first == pair.first &&
+                      old.pairs[q].second == pair.second && old.pairs[q].shift_x == pair.shift_x &&
+                      old.pairs[q].shift_y == pair.shift_y;
+    if (!kept) {
       list.pair_test[p] = {now, -1.0, 0.0};
       return now;
     }
-    list.pair_test[p] = old.pair_test[std::size_t(q)];
-    return old.due[std::size_t(q)];
+    list.pair_test[p] = old.pair_test[q];
+    return old.due[q];
   });
 }
 
@@ -239,13 +275,12 @@ ListRefresh refresh_neighbour_list(const Model& model, const State& state, const
   const bool carry = list.built && !list.stale;
   if (carry) {
     std::swap(list.pairs, list.previous.pairs);
-    std::swap(list.pair_start, list.previous.pair_start);
-    std::swap(list.pair_index, list.previous.pair_index);
     std::swap(list.pair_test, list.previous.pair_test);
   }
   const Grid grid = make_grid(list, 2 * r_max + list.skin);
   bin_spheres(s, grid, list);
-  collect_pairs(s, grid, list);
+  collect_pairs(grid, list);
+  sort_pairs(s, list);
   index_pairs_by_sphere(s, list);
   list.horizontal_speed = fastest_horizontal_speed(list, state, s) * kBoundMargin;
   list.check_anchor.clear();

@@ -79,7 +79,15 @@ struct NeighbourList {
   // Build scratch (kept between builds to avoid reallocation): every sphere's centre at the
   // build, and the cell list.
   std::vector<Centre> build_centre;
-  std::vector<std::int32_t> cell_start, cell_items, sphere_cell, cell_fill;
+  std::vector<std::int32_t> cell_start, sphere_cell, cell_fill;
+  // What the pair search reads of each sphere, in cell order: its centre at the build wrapped
+  // into the box (periodic) or from the grid's origin, with the box sides taken off.
+  struct BinnedSphere {
+    double x, y, radius;
+    std::int32_t body, sphere, image_x, image_y;
+  };
+  std::vector<BinnedSphere> binned, binned_scratch;
+  std::vector<SpherePair> pair_scratch;
   bool built = false;
   bool stale = false; // the State was changed from outside: rebuild before the next step
 
@@ -101,7 +109,6 @@ struct NeighbourList {
   // their due step (a rebuild that the drift asks for changes no velocity and moves no sphere).
   struct Previous {
     std::vector<SpherePair> pairs;
-    std::vector<std::int32_t> pair_start, pair_index;
     std::vector<PairTest> pair_test;
     std::vector<std::int64_t> due;
   } previous;
