@@ -130,7 +130,8 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
     c.rb = Vec3::Zero();
   }
   c.k = k;
-  c.normal_mass_inv = c.n.dot(k * c.n);
+  c.kn = k * c.n;
+  c.normal_mass_inv = c.n.dot(c.kn);
   Eigen::Matrix<double, 3, 2> t;
   t << c.t1, c.t2;
   c.tangent_mass = (t.transpose() * k * t).inverse();
@@ -154,7 +155,7 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, b
   const double dpn = std::max(pn - (u.dot(c.n) - target) / c.normal_mass_inv, 0.0) - pn;
   Eigen::Vector2d dpt = Eigen::Vector2d::Zero();
   if (c.mu > 0) {
-    const Vec3 u_after_normal = u + c.k * (dpn * c.n);
+    const Vec3 u_after_normal = u + dpn * c.kn;
     const Eigen::Vector2d ut(u_after_normal.dot(c.t1), u_after_normal.dot(c.t2));
     const double radius = c.mu * (c.pn_compression + c.pn_restitution + dpn);
     Eigen::Vector2d pt = c.pt - c.tangent_mass * ut;
@@ -162,17 +163,17 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, b
       pt *= radius / pt.norm();
     dpt = pt - c.pt;
   }
-  Vec3 dp = dpn * c.n + dpt.x() * c.t1 + dpt.y() * c.t2;
+  const Vec3 dp = dpn * c.n + dpt.x() * c.t1 + dpt.y() * c.t2;
+  const Vec3 k_dp = c.k * dp; // the contact velocity's change per unit step
   double step = 1;
   if (!restitution) {
-    const double slope = dp.dot(u), curvature = dp.dot(c.k * dp);
+    const double slope = dp.dot(u), curvature = dp.dot(k_dp);
     step = slope >= 0 ? 0.0 : curvature > 0 ? std::min(1.0, -slope / curvature) : 1.0;
   }
   pn += step * dpn;
   c.pt += step * dpt;
-  dp *= step;
-  apply_impulse(ws, c, dp);
-  return (c.k * dp).norm();
+  apply_impulse(ws, c, step * dp);
+  return step * k_dp.norm();
 }
 
 // Sweeps one island's constraints (indices [begin, end) of ws.island_order) until no update
@@ -303,13 +304,14 @@ struct SpherePairBodies {
   }
 };
 
-// The tangential impulse that stops the slip u_t, clipped to the Coulomb disk of radius `limit`.
-Vec3 coulomb(const Vec3& u, const Vec3& n, double k_t, double limit, const Vec3& pt) {
+// The tangential impulse that stops the slip u_t (1 / k_t the tangential effective mass),
+// clipped to the Coulomb disk of radius `limit`.
+Vec3 coulomb(const Vec3& u, const Vec3& n, double inverse_k_t, double limit, const Vec3& pt) {
   const Vec3 ut = u - u.dot(n) * n;
-  Vec3 next = pt - ut / k_t;
-  const double size = next.norm();
-  if (size > limit)
-    next *= limit / size;
+  Vec3 next = pt - ut * inverse_k_t;
+  const double size2 = next.squaredNorm();
+  if (size2 > limit * limit)
+    next *= limit / std::sqrt(size2);
   return next;
 }
 
@@ -325,28 +327,29 @@ double solve_isolated_contact(const Model& m, State& s, const Contact& c, double
                      nullptr,
                      c.point - body_position(m, s, c.body_a),
                      Vec3::Zero(),
-                     1 / m.bead_mass,
-                     1 / m.bead_inertia};
+                     m.bead_inverse_mass,
+                     m.bead_inverse_inertia};
   if (c.body_b >= 0) {
     b.vb = &body_velocity(m, s, c.body_b);
     b.wb = &body_angular_velocity(m, s, c.body_b);
     b.rb = c.point - (body_position(m, s, c.body_b) + c.shift_b);
-    b.inv_mb = 1 / m.bead_mass;
-    b.inv_ib = 1 / m.bead_inertia;
+    b.inv_mb = m.bead_inverse_mass;
+    b.inv_ib = m.bead_inverse_inertia;
   }
   const Vec3& n = c.normal;
-  const double k_n = b.inv_ma + b.inv_mb;
+  const double k_n = b.inv_ma + b.inv_mb, normal_mass = 1 / k_n;
   const double k_t = k_n + b.ra.squaredNorm() * b.inv_ia + b.rb.squaredNorm() * b.inv_ib;
+  const double inverse_k_t = 1 / k_t;
   const Vec3 u = b.velocity(wall_v);
   const double approach = std::max(0.0, -u.dot(n));
-  const double pn_c = approach / k_n;
+  const double pn_c = approach * normal_mass;
   const double mu = c.material.mu;
-  const Vec3 pt_c = mu > 0 ? coulomb(u, n, k_t, mu * pn_c, Vec3::Zero()) : Vec3::Zero();
+  const Vec3 pt_c = mu > 0 ? coulomb(u, n, inverse_k_t, mu * pn_c, Vec3::Zero()) : Vec3::Zero();
   b.apply(pn_c * n + pt_c);
   if (restitutes(m, c.material, approach)) {
     const Vec3 u1 = b.velocity(wall_v);
-    const double pn_r = std::max(0.0, (c.material.e * approach - u1.dot(n)) / k_n);
-    const Vec3 pt_r = mu > 0 ? coulomb(u1, n, k_t, mu * (pn_c + pn_r), pt_c) : pt_c;
+    const double pn_r = std::max(0.0, (c.material.e * approach - u1.dot(n)) * normal_mass);
+    const Vec3 pt_r = mu > 0 ? coulomb(u1, n, inverse_k_t, mu * (pn_c + pn_r), pt_c) : pt_c;
     b.apply(pn_r * n + (pt_r - pt_c));
   }
   if (b.velocity(wall_v).dot(n) < -m.velocity_tolerance)
@@ -363,7 +366,7 @@ double solve_isolated_contact(const Model& m, State& s, const Contact& c, double
 // plate along z by the gap.
 void solve_resting_contacts(const Model& m, State& s, Spheres& spheres,
                             const std::vector<RestingContact>& resting, double wall_v) {
-  const double inverse_mass = 1 / m.bead_mass, inverse_inertia = 1 / m.bead_inertia;
+  const double inverse_mass = m.bead_inverse_mass, inverse_inertia = m.bead_inverse_inertia;
   const double mu = m.bead_wall.mu, r = m.bead_radius;
   for (const RestingContact& c : resting) {
     const std::size_t b = std::size_t(c.bead);

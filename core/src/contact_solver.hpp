@@ -26,6 +26,7 @@ struct ContactConstraint {
   int a, b; // solver-body indices; b = -1 for a wall
   Vec3 n, t1, t2, ra, rb;
   Mat3 k;                       // relative-velocity change per unit impulse
+  Vec3 kn;                      // K n
   double normal_mass_inv;       // k_n = n^T K n
   Eigen::Matrix2d tangent_mass; // (T^T K T)^-1
   double mu, approach_speed, restitution_target;

@@ -21,6 +21,8 @@ Vec3 rotate(const Vec3& v, const Vec3& unit_axis, double angle) {
 void free_flight_rods(const Model& m, RodState& rods, double dt) {
   const double fall = 0.5 * m.gravity * dt * dt, dv = m.gravity * dt;
   const double ip = m.rod.inertia_perp, ia = m.rod.inertia_axis;
+  // The constant quotients once, so that the loop divides only by |L| and |a|.
+  const double inverse_ip = 1 / ip, axial = 1 / ia - 1 / ip, rate = dt / ip;
   for (std::size_t r = 0; r < rods.size(); ++r) {
     Vec3& x = rods.position[r];
     Vec3& v = rods.velocity[r];
@@ -33,8 +35,9 @@ void free_flight_rods(const Model& m, RodState& rods, double dt) {
     const double l = L.norm();
     if (l == 0)
       continue;
-    a = rotate(a, L / l, l * dt / ip).normalized();
-    w = L / ip + (1 / ia - 1 / ip) * L.dot(a) * a;
+    a = rotate(a, L * (1 / l), l * rate);
+    a *= 1 / a.norm();
+    w = L * inverse_ip + axial * L.dot(a) * a;
   }
 }
 

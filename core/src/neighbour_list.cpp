@@ -326,7 +326,9 @@ void touch_body(const State& state, const Spheres& s, NeighbourList& list, int b
       const double gap = last.gap - double(now - last.step) * last.closing - jump * kBoundMargin;
       const double closing = last.closing + extra_closing;
       last = {now, gap, closing};
-      list.pair_schedule.bring_forward(p, now, gap < 0 ? 1 : steps_to_close(gap, closing));
+      // Brought forward only if the schedule no longer holds: no division for the others.
+      if (gap < double(list.pair_schedule.due_step(p) - now) * closing)
+        list.pair_schedule.bring_forward(p, now, gap < 0 ? 1 : steps_to_close(gap, closing));
     }
     if (!list.periodic || i >= s.rod_spheres)
       list.wall_schedule.bring_forward(std::int32_t(i), now + 1);

@@ -186,21 +186,20 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
 
 double project_isolated_contact(const Model& m, State& s, const Contact& c, double base_z,
                                 double lid_z) {
-  // A sphere's move has no rotational part, so its generalised inverse mass is 1 / m.
-  const double inverse_mass = 1 / m.bead_mass;
+  // A sphere's move has no rotational part, so its generalised inverse mass is 1 / m: a bead
+  // on a wall moves by the whole overlap, two beads by half of it each.
   if (c.kind == ContactKind::base || c.kind == ContactKind::lid) {
     // Nothing has moved the bead since the contact was found: its gap is still c.gap, and the
-    // move is along z only (the same arithmetic as below, without the zero components).
+    // move is along z only.
     if (c.gap < -kResolved)
-      body_position(m, s, c.body_a).z() += ((-c.gap / inverse_mass) * c.normal.z()) / m.bead_mass;
+      body_position(m, s, c.body_a).z() -= c.gap * c.normal.z();
   } else {
     const Geometry g = current_geometry(m, s, c, base_z, lid_z);
     if (g.gap < -kResolved) {
-      const double w = c.body_b >= 0 ? inverse_mass + inverse_mass : inverse_mass;
-      const Vec3 push = (-g.gap / w) * g.n;
-      body_position(m, s, c.body_a) += push / m.bead_mass;
+      const Vec3 move = (c.body_b >= 0 ? -0.5 * g.gap : -g.gap) * g.n;
+      body_position(m, s, c.body_a) += move;
       if (c.body_b >= 0)
-        body_position(m, s, c.body_b) -= push / m.bead_mass;
+        body_position(m, s, c.body_b) -= move;
     }
   }
   return -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c);

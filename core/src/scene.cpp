@@ -417,6 +417,8 @@ void set_geometry(Model& m, const json& scene, const std::string& source) {
   m.bead_mass =
       num(scene, "/bead/density") * 4.0 / 3.0 * std::numbers::pi * std::pow(m.bead_radius, 3);
   m.bead_inertia = 0.4 * m.bead_mass * m.bead_radius * m.bead_radius;
+  m.bead_inverse_mass = 1 / m.bead_mass;
+  m.bead_inverse_inertia = 1 / m.bead_inertia;
 }
 
 void set_boundary(Model& m, const json& scene, const std::string& source) {

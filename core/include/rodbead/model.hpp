@@ -37,6 +37,7 @@ struct Model {
   std::size_t bead_count = 0;
   RodGeometry rod; // sphere offsets, radii, union mass and inertia
   double bead_radius = 0, bead_mass = 0, bead_inertia = 0;
+  double bead_inverse_mass = 0, bead_inverse_inertia = 0; // 1 / bead_mass, 1 / bead_inertia
 
   // Table 1 of the paper.
   Material particle_particle, rod_plate, rod_boundary, bead_wall;
