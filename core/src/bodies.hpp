@@ -29,8 +29,8 @@ inline Mat3 rod_inertia(const Model& m, const Vec3& axis) {
          (m.rod.inertia_axis - m.rod.inertia_perp) * axis * axis.transpose();
 }
 inline Mat3 rod_inverse_inertia(const Model& m, const Vec3& axis) {
-  return Mat3::Identity() / m.rod.inertia_perp +
-         (1 / m.rod.inertia_axis - 1 / m.rod.inertia_perp) * axis * axis.transpose();
+  return Mat3::Identity() * m.rod.inverse_inertia_perp +
+         (m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) * axis * axis.transpose();
 }
 
 inline Mat3 body_inertia(const Model& m, const State& s, int body) {

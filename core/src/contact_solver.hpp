@@ -84,6 +84,15 @@ struct ProjectionWorkspace {
   std::vector<int> local_index; // global body id -> slot, -1 when absent
   std::vector<int> bodies;
   std::vector<Correction> correction;
+  // Islands of the general contacts: each one's contacts (indices into the contact list, in
+  // contact order) and bodies (slots), as ranges of island_contacts and island_bodies.
+  struct Island {
+    std::size_t contacts, contact_count, bodies, body_count;
+  };
+  std::vector<Island> islands;
+  std::vector<std::int32_t> island_contacts;
+  std::vector<int> island_bodies, parent;
+  std::vector<std::size_t> contact_start, body_start;
 };
 
 // Removes residual overlap by moving bodies along contact normals (Jacobi, then Gauss-Seidel

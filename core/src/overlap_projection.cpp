@@ -22,12 +22,13 @@
 namespace rodbead {
 namespace {
 
-int sphere_in_rod(const Model& m, int sphere) {
-  return m.rod_count ? sphere % int(m.rod.radius.size()) : 0;
+// Index within its rod of sphere `sphere` of body `body` (0 for a bead).
+int sphere_in_rod(const Model& m, int body, int sphere) {
+  return is_rod(m, body) ? sphere - body * int(m.rod.radius.size()) : 0;
 }
 
 double sphere_radius(const Model& m, int body, int sphere) {
-  return is_rod(m, body) ? m.rod.radius[sphere_in_rod(m, sphere)] : m.bead_radius;
+  return is_rod(m, body) ? m.rod.radius[sphere_in_rod(m, body, sphere)] : m.bead_radius;
 }
 
 struct Geometry {
@@ -37,7 +38,7 @@ struct Geometry {
 
 Geometry current_geometry(const Model& m, const State& s, const Contact& c, double base_z,
                           double lid_z) {
-  const Vec3 ca = sphere_centre(m, s, c.body_a, sphere_in_rod(m, c.sphere_a));
+  const Vec3 ca = sphere_centre(m, s, c.body_a, sphere_in_rod(m, c.body_a, c.sphere_a));
   const double ra = sphere_radius(m, c.body_a, c.sphere_a);
   const double mid = 0.5 * m.box_length;
   switch (c.kind) {
@@ -57,7 +58,7 @@ Geometry current_geometry(const Model& m, const State& s, const Contact& c, doub
   case ContactKind::particle:
     break;
   }
-  const Vec3 cb = sphere_centre(m, s, c.body_b, sphere_in_rod(m, c.sphere_b)) + c.shift_b;
+  const Vec3 cb = sphere_centre(m, s, c.body_b, sphere_in_rod(m, c.body_b, c.sphere_b)) + c.shift_b;
   const double rb = sphere_radius(m, c.body_b, c.sphere_b);
   Vec3 d = ca - cb;
   const double dist = d.norm();
@@ -99,12 +100,14 @@ void accumulate(const Model& m, const State& s, ProjectionWorkspace& ws, int bod
   c.contacts += 1;
 }
 
-void apply_corrections(const Model& m, State& s, ProjectionWorkspace& ws) {
-  for (std::size_t i = 0; i < ws.bodies.size(); ++i) {
-    ProjectionWorkspace::Correction& c = ws.correction[i];
+// Moves each of `bodies` (slots) by the mean of its accumulated corrections, and clears them.
+void apply_corrections(const Model& m, State& s, ProjectionWorkspace& ws, const int* bodies,
+                       std::size_t count) {
+  for (std::size_t k = 0; k < count; ++k) {
+    ProjectionWorkspace::Correction& c = ws.correction[std::size_t(bodies[k])];
     if (c.contacts == 0)
       continue;
-    const int body = ws.bodies[i];
+    const int body = ws.bodies[std::size_t(bodies[k])];
     body_position(m, s, body) += c.translation / c.contacts;
     if (is_rod(m, body)) {
       Vec3& axis = s.rods.axis[body];
@@ -144,13 +147,15 @@ Push contact_push(const Model& m, const State& s, const Contact& c, double base_
   return {true, ra, rb, (-g.gap / w) * g.n};
 }
 
-// One Jacobi sweep over the general contacts: every correction from the same configuration, each
+using Island = ProjectionWorkspace::Island;
+
+// One Jacobi sweep over an island's contacts: every correction from the same configuration, each
 // body moved by the mean of its own. Returns false if nothing overlapped.
 bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
-                  const ContactOrder& order, double base_z, double lid_z, ProjectionWorkspace& ws) {
+                  const Island& island, double base_z, double lid_z, ProjectionWorkspace& ws) {
   bool moved = false;
-  for (std::size_t k = order.isolated; k < order.index.size(); ++k) {
-    const Contact& c = contacts[order.index[k]];
+  for (std::size_t k = 0; k < island.contact_count; ++k) {
+    const Contact& c = contacts[std::size_t(ws.island_contacts[island.contacts + k])];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
@@ -159,18 +164,20 @@ bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts
     if (c.body_b >= 0)
       accumulate(m, s, ws, c.body_b, p.rb, -p.push);
   }
-  apply_corrections(m, s, ws);
+  apply_corrections(m, s, ws, ws.island_bodies.data() + island.bodies, island.body_count);
   return moved;
 }
 
-// One Gauss-Seidel sweep over the general contacts in the given direction. Returns false if
+// One Gauss-Seidel sweep over an island's contacts in the given direction. Returns false if
 // nothing overlapped.
 bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
-                        const ContactOrder& order, double base_z, double lid_z, bool forward) {
+                        const Island& island, double base_z, double lid_z, bool forward,
+                        const ProjectionWorkspace& ws) {
   bool moved = false;
-  const std::size_t first = order.isolated, n = order.index.size();
-  for (std::size_t i = first; i < n; ++i) {
-    const Contact& c = contacts[order.index[forward ? i : n - 1 - (i - first)]];
+  const std::size_t n = island.contact_count;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Contact& c =
+        contacts[std::size_t(ws.island_contacts[island.contacts + (forward ? i : n - 1 - i)])];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
@@ -180,6 +187,65 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
       move_body(m, s, c.body_b, p.rb, -p.push);
   }
   return moved;
+}
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[std::size_t(i)] != i)
+    i = parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
+  return i;
+}
+
+// The general contacts (after the isolated ones in `order`) grouped into islands, bodies linked
+// by contacts, each island's contacts in contact order. Islands share no body, so each is swept
+// to its own convergence: the result is that of sweeping all contacts together (a resolved
+// contact moves nothing), without evaluating the resolved islands' contacts again.
+const std::vector<Island>& group_islands(const std::vector<Contact>& contacts,
+                                         const ContactOrder& order, ProjectionWorkspace& ws) {
+  ws.parent.clear();
+  for (std::size_t k = order.isolated; k < order.index.size(); ++k) {
+    const Contact& c = contacts[std::size_t(order.index[k])];
+    const int a = slot(ws, c.body_a);
+    ws.parent.resize(ws.bodies.size(), -1);
+    if (ws.parent[std::size_t(a)] < 0)
+      ws.parent[std::size_t(a)] = a;
+    if (c.body_b < 0)
+      continue;
+    const int b = slot(ws, c.body_b);
+    ws.parent.resize(ws.bodies.size(), -1);
+    if (ws.parent[std::size_t(b)] < 0)
+      ws.parent[std::size_t(b)] = b;
+    ws.parent[std::size_t(find_root(ws.parent, b))] = find_root(ws.parent, a);
+  }
+  // Counting sorts by root slot: contacts in contact order, bodies in slot order.
+  const std::size_t slots = ws.bodies.size();
+  ws.contact_start.assign(slots + 1, 0);
+  ws.body_start.assign(slots + 1, 0);
+  for (std::size_t k = order.isolated; k < order.index.size(); ++k)
+    ++ws.contact_start[std::size_t(find_root(
+                           ws.parent,
+                           ws.local_index[contacts[std::size_t(order.index[k])].body_a])) +
+                       1];
+  for (std::size_t i = 0; i < slots; ++i)
+    ++ws.body_start[std::size_t(find_root(ws.parent, int(i))) + 1];
+  for (std::size_t i = 0; i < slots; ++i) {
+    ws.contact_start[i + 1] += ws.contact_start[i];
+    ws.body_start[i + 1] += ws.body_start[i];
+  }
+  ws.islands.clear();
+  for (std::size_t i = 0; i < slots; ++i)
+    if (ws.parent[i] == int(i))
+      ws.islands.push_back({ws.contact_start[i], ws.contact_start[i + 1] - ws.contact_start[i],
+                            ws.body_start[i], ws.body_start[i + 1] - ws.body_start[i]});
+  ws.island_contacts.resize(order.index.size() - order.isolated);
+  ws.island_bodies.resize(slots);
+  for (std::size_t k = order.isolated; k < order.index.size(); ++k) {
+    const std::int32_t index = order.index[k];
+    const int root = find_root(ws.parent, ws.local_index[contacts[std::size_t(index)].body_a]);
+    ws.island_contacts[ws.contact_start[std::size_t(root)]++] = index;
+  }
+  for (std::size_t i = 0; i < slots; ++i)
+    ws.island_bodies[ws.body_start[std::size_t(find_root(ws.parent, int(i)))]++] = int(i);
+  return ws.islands;
 }
 
 } // namespace
@@ -214,12 +280,14 @@ double project_overlaps(const Model& m, State& s, const std::vector<Contact>& co
     worst =
         std::max(worst, project_isolated_contact(m, s, contacts[order.index[k]], base_z, lid_z));
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
-  bool moved = order.isolated < order.index.size();
-  int sweep = 0;
-  for (; sweep < sweeps / 2 && moved; ++sweep)
-    moved = jacobi_sweep(m, s, contacts, order, base_z, lid_z, ws);
-  for (; sweep < sweeps && moved; ++sweep)
-    moved = gauss_seidel_sweep(m, s, contacts, order, base_z, lid_z, sweep % 2 == 0);
+  for (const Island& island : group_islands(contacts, order, ws)) {
+    bool moved = true;
+    int sweep = 0;
+    for (; sweep < sweeps / 2 && moved; ++sweep)
+      moved = jacobi_sweep(m, s, contacts, island, base_z, lid_z, ws);
+    for (; sweep < sweeps && moved; ++sweep)
+      moved = gauss_seidel_sweep(m, s, contacts, island, base_z, lid_z, sweep % 2 == 0, ws);
+  }
   for (int body : ws.bodies)
     ws.local_index[body] = -1;
   ws.bodies.clear();

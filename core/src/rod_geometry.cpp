@@ -64,6 +64,8 @@ RodGeometry make_rod_geometry(const RodSpheres& spheres, double density) {
                                    return pi / 4 * std::pow(s, 4) + pi * s * s * d * d;
                                  },
                                  a, b, kPanels);
+  g.inverse_inertia_axis = 1 / g.inertia_axis;
+  g.inverse_inertia_perp = 1 / g.inertia_perp;
   g.projected_area = simpson([&](double x) { return 2 * r(x); }, a, b, kPanels);
   g.offset.resize(n);
   for (std::size_t k = 0; k < n; ++k)

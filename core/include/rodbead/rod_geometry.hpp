@@ -21,10 +21,11 @@ struct RodGeometry {
   double length = 0;
   std::vector<double> offset; // mm, sphere centre along the axis from the centre of mass (tail < 0)
   std::vector<double> radius; // mm
-  double volume = 0, mass = 0;               // mm^3, mg
-  double inertia_axis = 0, inertia_perp = 0; // mg mm^2, about the centre of mass
-  double projected_area = 0;                 // mm^2
-  double tail_to_com = 0;                    // mm, from the tail end to the centre of mass
+  double volume = 0, mass = 0;                               // mm^3, mg
+  double inertia_axis = 0, inertia_perp = 0;                 // mg mm^2, about the centre of mass
+  double inverse_inertia_axis = 0, inverse_inertia_perp = 0; // their reciprocals
+  double projected_area = 0;                                 // mm^2
+  double tail_to_com = 0; // mm, from the tail end to the centre of mass
 };
 
 // Spheres spaced uniformly so that the first and last are tangent to the rod's ends.
