@@ -2,6 +2,9 @@
 //   L = I_perp w + (I_axis - I_perp)(w.a) a,   da/dt = w x a = (L x a) / I_perp,
 // so a rotates rigidly about L by the angle |L| dt / I_perp (Rodrigues' formula), after which
 //   w = L / I_perp + (1/I_axis - 1/I_perp)(L.a) a.
+// L, and with it the angle, is constant between contacts: it is computed at a rod's first flight
+// after one (RodFlights) rather than again from w and a at every step, which would only add their
+// round-off to a conserved quantity (and cost a sincos per rod and step).
 #include "free_flight.hpp"
 
 #include <cmath>
@@ -9,20 +12,13 @@
 #include "bodies.hpp"
 
 namespace rodbead {
-namespace {
 
-Vec3 rotate(const Vec3& v, const Vec3& unit_axis, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return v * c + unit_axis.cross(v) * s + unit_axis * unit_axis.dot(v) * (1 - c);
-}
-
-} // namespace
-
-void free_flight_rods(const Model& m, RodState& rods, double dt) {
+void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& flights) {
   const double fall = 0.5 * m.gravity * dt * dt, dv = m.gravity * dt;
   const double ip = m.rod.inertia_perp, ia = m.rod.inertia_axis;
-  // The constant quotients once, so that the loop divides only by |L| and |a|.
-  const double inverse_ip = 1 / ip, axial = 1 / ia - 1 / ip, rate = dt / ip;
+  const double inverse_ip = m.rod.inverse_inertia_perp;
+  const double axial = m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp, rate = dt / ip;
+  flights.flight.resize(rods.size());
   for (std::size_t r = 0; r < rods.size(); ++r) {
     Vec3& x = rods.position[r];
     Vec3& v = rods.velocity[r];
@@ -31,13 +27,23 @@ void free_flight_rods(const Model& m, RodState& rods, double dt) {
     v.z() -= dv;
     Vec3& w = rods.angular_velocity[r];
     Vec3& a = rods.axis[r];
-    const Vec3 L = ip * w + (ia - ip) * w.dot(a) * a;
-    const double l = L.norm();
-    if (l == 0)
+    RodFlights::Flight& f = flights.flight[r];
+    if (!f.known) {
+      const Vec3 L = ip * w + (ia - ip) * w.dot(a) * a;
+      f.momentum = L.norm();
+      f.unit_momentum = f.momentum > 0 ? Vec3(L * (1 / f.momentum)) : Vec3(Vec3::Zero());
+      const double angle = f.momentum * rate;
+      f.sine = std::sin(angle);
+      f.versine = 1 - std::cos(angle);
+      f.known = true;
+    }
+    if (f.momentum == 0)
       continue;
-    a = rotate(a, L * (1 / l), l * rate);
+    // Rodrigues' formula: a turns about L by the angle |L| dt / I_perp.
+    const Vec3& n = f.unit_momentum;
+    a = a * (1 - f.versine) + n.cross(a) * f.sine + n * (n.dot(a) * f.versine);
     a *= 1 / a.norm();
-    w = L * inverse_ip + axial * L.dot(a) * a;
+    w = f.momentum * (n * inverse_ip + axial * n.dot(a) * a);
   }
 }
 

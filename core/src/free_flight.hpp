@@ -6,8 +6,28 @@
 #include "rodbead/model.hpp"
 #include "rodbead/state.hpp"
 
+#include <vector>
+
 namespace rodbead {
 
-void free_flight_rods(const Model& model, RodState& rods, double dt);
+// What a rod's free flight over one step needs that does not change until its next contact: the
+// unit angular momentum and the sine and versine (1 - cos) of the step's rotation angle. A rod's
+// entry is computed at its first flight after `forget` (a contact, a projection or a change from
+// outside changes its angular velocity or axis, and with them L).
+struct RodFlights {
+  struct Flight {
+    Vec3 unit_momentum;
+    double momentum = 0, sine = 0, versine = 0;
+    bool known = false;
+  };
+  std::vector<Flight> flight;
+  void forget(std::size_t rod) { flight[rod].known = false; }
+  void forget_all() {
+    for (Flight& f : flight)
+      f.known = false;
+  }
+};
+
+void free_flight_rods(const Model& model, RodState& rods, double dt, RodFlights& flights);
 
 } // namespace rodbead

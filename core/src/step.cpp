@@ -37,6 +37,7 @@ struct Workspace {
   ContactOrder contact_order;
   ContactScratch contact_scratch;
   SolverWorkspace solver;
+  RodFlights rod_flights;
   ProjectionWorkspace projection;
   NoiseScratch noise;
   // The bodies of this step's contacts, once each, with their poses before the projection.
@@ -77,9 +78,9 @@ void init_workspace(const Model& m, const State& s, Workspace& ws) {
 }
 
 // Stage 1: free flight of the rods (beads are ballistic, spheres.hpp).
-void fly(const Model& m, State& s) {
+void fly(const Model& m, State& s, Workspace& ws) {
   if (m.rod_count) {
-    free_flight_rods(m, s.rods, m.dt);
+    free_flight_rods(m, s.rods, m.dt, ws.rod_flights);
     s.work.rod_flights += m.rod_count;
   }
 }
@@ -118,8 +119,9 @@ void collect_touched(const Model& m, State& s, Workspace& ws) {
 }
 
 // Stage 9: the touched bodies' velocities and poses changed: their pairs' last tests are carried
-// forward with the change (neighbour_list.hpp), their wall tests are due at the next step, and
-// the drift bound takes the projection's horizontal moves.
+// forward with the change (neighbour_list.hpp), their wall tests are due at the next step, the
+// drift bound takes the projection's horizontal moves, and a touched rod's next flight starts
+// from its new angular momentum.
 void reschedule(const Model& m, const State& s, Workspace& ws) {
   double moved = 0;
   const double reach = ws.spheres.rod_reach;
@@ -132,6 +134,8 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
         (body_velocity(m, s, t.body) - t.velocity).norm() +
         (rod ? (body_angular_velocity(m, s, t.body) - t.angular_velocity).norm() * reach : 0.0);
     touch_body(s, ws.spheres, ws.neighbours, t.body, speed_change, d.norm() + turn, s.step);
+    if (rod)
+      ws.rod_flights.forget(std::size_t(t.body));
     ws.is_touched[t.body] = 0;
   }
   ws.neighbours.drift += moved * kBoundMargin;
@@ -222,12 +226,14 @@ Simulator::~Simulator() = default;
 
 State& Simulator::mutable_state() {
   synchronise();
+  ws_->rod_flights.forget_all();
   ws_->neighbours.stale = true;
   view_step_ = -1;
   return state_;
 }
 
 void Simulator::synchronise() {
+  ws_->rod_flights.forget_all(); // as a run restarted here would
   if (state_.beads.size() == 0 || synchronised_step_ == state_.step)
     return;
   update_spheres(model_, state_, ws_->spheres);
@@ -265,7 +271,7 @@ void Simulator::step() {
   const double timed = s.step % StageTimes::kSampleEvery ? 0.0 : double(StageTimes::kSampleEvery);
   {
     StageTimer t(times_.free_flight, timed);
-    fly(m, s);
+    fly(m, s, ws);
   }
   s.step += 1;
   s.time = double(s.step) * m.dt; // no accumulated round-off in the plate phase
