@@ -357,42 +357,45 @@ double solve_isolated_contact(const Model& m, State& s, const Contact& c, double
   return approach;
 }
 
-// A rider's contact (neighbour_list.hpp) has no restitution phase (its approach speed, at most
-// (g + a0 (2 pi f)^2) dt, is below the threshold: NeighbourList::riders_allowed). With the
-// normal n = side e_z and the lever arm r_a = -side (r + gap) e_z from the centre to the contact
-// point on the plate's surface, K is diagonal: k_n = 1/m, k_t = 1/m + r_a^2 / I. The normal
-// impulse brings the bead to the plate's vertical velocity; the tangential one stops the slip
-// u_t = v_t + (w x r_a)_t, clipped to mu times the normal impulse; then the bead moves out of the
-// plate along z by the gap.
+// A resting contact of a bead with a plate has no restitution phase (a rider's approach speed,
+// at most (g + a0 (2 pi f)^2) dt, is below the threshold: NeighbourList::riders_allowed). With
+// the normal n = side e_z and the lever arm r_a = -side (r + gap) e_z from the centre to the
+// contact point on the plate's surface, K is diagonal: k_n = 1/m, k_t = 1/m + r_a^2 / I. The
+// normal impulse brings the bead to the plate's vertical velocity; the tangential one stops the
+// slip u_t = v_t + (w x r_a)_t, clipped to mu times the normal impulse; then the bead moves out
+// of the plate along z by the gap, which leaves no overlap and no approach to report.
+void solve_resting_contact(const Model& m, State& s, std::size_t bead, double side, double gap,
+                           double wall_v) {
+  const double inverse_mass = m.bead_inverse_mass, inverse_inertia = m.bead_inverse_inertia;
+  const double mu = m.bead_wall.mu;
+  Vec3& v = s.beads.velocity[bead];
+  Vec3& w = s.beads.angular_velocity[bead];
+  const double approach = std::max(0.0, side * (wall_v - v.z()));
+  v.z() += side * approach;
+  if (mu > 0 && approach > 0) {
+    const double lever = -side * (m.bead_radius + gap); // r_a's z component
+    const double slip_x = v.x() + w.y() * lever, slip_y = v.y() - w.x() * lever;
+    const double k_t = inverse_mass + lever * lever * inverse_inertia;
+    double px = -slip_x / k_t, py = -slip_y / k_t; // the impulse that sticks
+    const double limit = mu * approach * m.bead_mass, size2 = px * px + py * py;
+    if (size2 > limit * limit) {
+      const double scale = limit / std::sqrt(size2);
+      px *= scale;
+      py *= scale;
+    }
+    v.x() += px * inverse_mass;
+    v.y() += py * inverse_mass;
+    w.x() -= lever * py * inverse_inertia; // (r_a x p) / I
+    w.y() += lever * px * inverse_inertia;
+  }
+  s.beads.position[bead].z() -= side * gap;
+}
+
 void solve_resting_contacts(const Model& m, State& s, Spheres& spheres,
                             const std::vector<RestingContact>& resting, double wall_v) {
-  const double inverse_mass = m.bead_inverse_mass, inverse_inertia = m.bead_inverse_inertia;
-  const double mu = m.bead_wall.mu, r = m.bead_radius;
   for (const RestingContact& c : resting) {
-    const std::size_t b = std::size_t(c.bead);
-    bring_bead_forward(spheres, s, b);
-    Vec3& v = s.beads.velocity[b];
-    Vec3& w = s.beads.angular_velocity[b];
-    const double side = c.side;
-    const double approach = std::max(0.0, side * (wall_v - v.z()));
-    v.z() += side * approach;
-    if (mu > 0 && approach > 0) {
-      const double lever = -side * (r + c.gap); // r_a's z component
-      const double slip_x = v.x() + w.y() * lever, slip_y = v.y() - w.x() * lever;
-      const double k_t = inverse_mass + lever * lever * inverse_inertia;
-      double px = -slip_x / k_t, py = -slip_y / k_t; // the impulse that sticks
-      const double limit = mu * approach * m.bead_mass, size2 = px * px + py * py;
-      if (size2 > limit * limit) {
-        const double scale = limit / std::sqrt(size2);
-        px *= scale;
-        py *= scale;
-      }
-      v.x() += px * inverse_mass;
-      v.y() += py * inverse_mass;
-      w.x() -= lever * py * inverse_inertia; // (r_a x p) / I
-      w.y() += lever * px * inverse_inertia;
-    }
-    s.beads.position[b].z() -= side * c.gap;
+    bring_bead_forward(spheres, s, std::size_t(c.bead));
+    solve_resting_contact(m, s, std::size_t(c.bead), c.side, c.gap, wall_v);
   }
 }
 

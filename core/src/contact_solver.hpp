@@ -69,9 +69,15 @@ inline bool restitutes(const Model& model, const Material& material, double appr
 double solve_isolated_contact(const Model& model, State& state, const Contact& contact,
                               double wall_velocity, SolveReport& report);
 
-// Resolves the riders' resting contacts (contacts.hpp), bead by bead: what solve_isolated_contact
-// and project_isolated_contact do for a plate contact without a restitution phase, with the
-// sphere-on-plane K written out. Each bead is brought to the current step first.
+// Resolves one resting contact of a bead (brought to the current step) with the base (side 1)
+// or the lid (side -1) at surface gap `gap` < 0: what solve_isolated_contact and
+// project_isolated_contact do for a plate contact without a restitution phase, with the
+// sphere-on-plane K written out. Every resting contact of a bead is solved by it, whether the
+// bead rides or not, so that the result depends on the state alone (a run resumed from a
+// checkpoint starts with no riders).
+void solve_resting_contact(const Model& model, State& state, std::size_t bead, double side,
+                           double gap, double wall_velocity);
+// The same for the riders' resting contacts (contacts.hpp), each bead brought forward first.
 void solve_resting_contacts(const Model& model, State& state, Spheres& spheres,
                             const std::vector<RestingContact>& resting, double wall_velocity);
 
@@ -87,7 +93,7 @@ struct ProjectionWorkspace {
   // Islands of the general contacts: each one's contacts (indices into the contact list, in
   // contact order) and bodies (slots), as ranges of island_contacts and island_bodies.
   struct Island {
-    std::size_t contacts, contact_count, bodies, body_count;
+    std::size_t first_contact, contact_count, first_body, body_count;
   };
   std::vector<Island> islands;
   std::vector<std::int32_t> island_contacts;

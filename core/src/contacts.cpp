@@ -142,32 +142,40 @@ std::int64_t test_bead_plates(const Model& m, const Spheres& s, std::size_t i, c
   return wait;
 }
 
-// Tests every rod sphere against the base and the lid, at every step: a rod's spheres are all
-// within a few tenths of a millimetre of a plate, and testing them all, rod by rod, costs less than
-// scheduling them. A rod is skipped when its lowest sphere bottom and highest sphere top, taken
-// over the spheres that can be extreme (Spheres::rod_extremes), are clear of both plates.
+// The plate contacts of every sphere of rod `rod`.
+void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const WallBounds& w,
+                        double lid_z, std::vector<Contact>& out) {
+  const SphereCentre* sphere = &s.rod_centre[rod * s.per_rod];
+  for (std::size_t k = 0; k < s.per_rod; ++k) {
+    const Centre c{{sphere[k].x, sphere[k].y, sphere[k].z}};
+    const double below = c[2] - sphere[k].radius - w.base_z;
+    const double above = lid_z - c[2] - sphere[k].radius;
+    if (below < 0)
+      out.push_back(plate_contact(m, s, rod * s.per_rod + k, true, c, w.base_z, below));
+    if (above < 0)
+      out.push_back(plate_contact(m, s, rod * s.per_rod + k, false, c, w.lid_z, above));
+  }
+}
+
+// Tests every rod against the base and the lid, at every step: a rod's spheres are all within a
+// few tenths of a millimetre of a plate, and testing them, rod by rod, costs less than scheduling
+// them. A rod is skipped when its lowest sphere bottom and highest sphere top, taken over the
+// spheres that can be extreme (Spheres::rod_extremes), are clear of both plates by more than the
+// round-off of the spheres' heights (along a run of equal radii the heights are linear in k only
+// up to it).
 void test_rod_plates(const Model& m, const Spheres& s, const WallBounds& w,
                      std::vector<Contact>& out) {
-  const std::size_t per_rod = s.per_rod;
   const double lid_z = m.lid ? w.lid_z : std::numeric_limits<double>::infinity();
   for (std::size_t rod = 0; rod < s.rod_count; ++rod) {
-    const SphereCentre* sphere = &s.rod_centre[rod * per_rod];
+    const SphereCentre* sphere = &s.rod_centre[rod * s.per_rod];
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     for (const std::int32_t k : s.rod_extremes) {
       lowest = std::min(lowest, sphere[k].z - sphere[k].radius);
       highest = std::max(highest, sphere[k].z + sphere[k].radius);
     }
-    if (lowest >= w.base_z && highest <= lid_z)
+    if (lowest - w.base_z >= kRoundoff && lid_z - highest >= kRoundoff)
       continue;
-    for (std::size_t k = 0; k < per_rod; ++k) {
-      const Centre c{{sphere[k].x, sphere[k].y, sphere[k].z}};
-      const double below = c[2] - sphere[k].radius - w.base_z;
-      const double above = lid_z - c[2] - sphere[k].radius;
-      if (below < 0)
-        out.push_back(plate_contact(m, s, rod * per_rod + k, true, c, w.base_z, below));
-      if (above < 0)
-        out.push_back(plate_contact(m, s, rod * per_rod + k, false, c, w.lid_z, above));
-    }
+    rod_plate_contacts(m, s, rod, w, lid_z, out);
   }
 }
 
@@ -301,7 +309,9 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
   }
   for (std::size_t i = 0; i < s.size(); ++i)
     test_walls(m, s, i, w, all);
-  test_rod_plates(m, s, w, all);
+  for (std::size_t rod = 0; rod < s.rod_count; ++rod) // every sphere, not only the extremes
+    rod_plate_contacts(m, s, rod, w, m.lid ? w.lid_z : std::numeric_limits<double>::infinity(),
+                       all);
   const std::size_t total = all.size();
   return misses + (total > found ? total - found : 0);
 }

@@ -122,7 +122,7 @@ void collect_pairs(const Grid& g, NeighbourList& list) {
 // each first sphere's few pairs by the second. The order makes carrying tests over a rebuild a
 // merge, and puts a rod's pairs with beads (whose first sphere is the rod's) together in memory.
 void sort_pairs(const Spheres& s, NeighbourList& list) {
-  std::vector<std::int32_t>& start = list.cell_fill;
+  std::vector<std::int32_t>& start = list.sphere_fill;
   start.assign(s.size() + 1, 0);
   for (const SpherePair& p : list.pairs)
     ++start[std::size_t(p.first) + 1];
@@ -150,11 +150,11 @@ void index_pairs_by_sphere(const Spheres& s, NeighbourList& list) {
   }
   for (std::size_t i = 1; i < list.pair_start.size(); ++i)
     list.pair_start[i] += list.pair_start[i - 1];
-  list.cell_fill.assign(list.pair_start.begin(), list.pair_start.end() - 1);
+  list.sphere_fill.assign(list.pair_start.begin(), list.pair_start.end() - 1);
   list.pair_index.resize(2 * list.pairs.size());
   for (std::size_t p = 0; p < list.pairs.size(); ++p) {
-    list.pair_index[list.cell_fill[list.pairs[p].first]++] = std::int32_t(p);
-    list.pair_index[list.cell_fill[list.pairs[p].second]++] = std::int32_t(p);
+    list.pair_index[list.sphere_fill[list.pairs[p].first]++] = std::int32_t(p);
+    list.pair_index[list.sphere_fill[list.pairs[p].second]++] = std::int32_t(p);
   }
 }
 

@@ -34,7 +34,8 @@
 //    by d, its pairs are not retested: the last test is carried forward in closed form, since
 //    the gap now is at least g - (steps since) c dt - |d| and from now on closes at most at
 //    c + |dv| + |dw| (largest sphere offset) (the triangle inequality), and the pair's next test
-//    is brought forward if that says so. Its wall tests are brought forward to the next step.
+//    is brought forward if that says so. Its wall tests (a bead's plates, any sphere's lateral
+//    wall; rods are tested against the plates at every step) are brought forward to the next step.
 //    Riders: a bead resting on a plate is touched at every step of the part of the cycle in which
 //    the plate pushes it. While it rides, its velocity is the plate's (after each perfectly
 //    inelastic contact) plus a horizontal part that only friction changes, and once it lifts off
@@ -79,7 +80,8 @@ struct NeighbourList {
   // Build scratch (kept between builds to avoid reallocation): every sphere's centre at the
   // build, and the cell list.
   std::vector<Centre> build_centre;
-  std::vector<std::int32_t> cell_start, sphere_cell, cell_fill;
+  std::vector<std::int32_t> cell_start, sphere_cell, cell_fill; // cells: starts, each sphere's
+  std::vector<std::int32_t> sphere_fill; // per sphere: fill counters of the pair sort and index
   // What the pair search reads of each sphere, in cell order: its centre at the build wrapped
   // into the box (periodic) or from the grid's origin, with the box sides taken off.
   struct BinnedSphere {
@@ -134,18 +136,20 @@ struct NeighbourList {
 };
 
 void init_neighbour_list(const Model& model, NeighbourList& list);
-// Adds this step's flight to the drift bound and rebuilds the Verlet list when the bound passes
-// half the skin (or when stale). A rebuild keeps the last test and the schedule of every pair it
-// had and schedules the new pairs' tests for step `now`; when stale or at the first build, every
-// pair test and every wall test is due at `now`.
 // What a refresh did: nothing, measured the spheres' moves (and kept the list), or rebuilt.
 enum class ListRefresh { kept, measured, rebuilt };
+// Adds this step's flight to the drift bound; when the bound passes half the skin (or when
+// stale) measures the spheres' moves and rebuilds the Verlet list unless they allow keeping it.
+// A rebuild keeps the last test and the schedule of every pair it had and schedules the new
+// pairs' tests for step `now`; when stale or at the first build, every pair test and every wall
+// test the wheel holds (not the rods' spheres' in a periodic box: they have no wall but the
+// plates) is due at `now`.
 ListRefresh refresh_neighbour_list(const Model& model, const State& state, const Spheres& spheres,
                                    NeighbourList& list, std::int64_t now);
 // A contact changed body `body`'s velocity by speed_change (|dv| + |dw| times the largest sphere
 // offset) and moved its spheres by at most `jump` at step `now`: its pairs' last tests are
-// carried forward, its wall tests are due at the next step, and the horizontal speed bound takes
-// its new velocity.
+// carried forward, its wall tests (those the wheel holds) are due at the next step, and the
+// horizontal speed bound takes its new velocity.
 void touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
                 double speed_change, double jump, std::int64_t now);
 

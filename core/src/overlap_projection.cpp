@@ -155,7 +155,7 @@ bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts
                   const Island& island, double base_z, double lid_z, ProjectionWorkspace& ws) {
   bool moved = false;
   for (std::size_t k = 0; k < island.contact_count; ++k) {
-    const Contact& c = contacts[std::size_t(ws.island_contacts[island.contacts + k])];
+    const Contact& c = contacts[std::size_t(ws.island_contacts[island.first_contact + k])];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;
@@ -164,7 +164,7 @@ bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts
     if (c.body_b >= 0)
       accumulate(m, s, ws, c.body_b, p.rb, -p.push);
   }
-  apply_corrections(m, s, ws, ws.island_bodies.data() + island.bodies, island.body_count);
+  apply_corrections(m, s, ws, ws.island_bodies.data() + island.first_body, island.body_count);
   return moved;
 }
 
@@ -177,7 +177,7 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
   const std::size_t n = island.contact_count;
   for (std::size_t i = 0; i < n; ++i) {
     const Contact& c =
-        contacts[std::size_t(ws.island_contacts[island.contacts + (forward ? i : n - 1 - i)])];
+        contacts[std::size_t(ws.island_contacts[island.first_contact + (forward ? i : n - 1 - i)])];
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       continue;

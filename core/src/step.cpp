@@ -141,12 +141,13 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
   ws.neighbours.drift += moved * kBoundMargin;
 }
 
-// Stages 6, 8 and 9 for the lone plate contacts, one bead at a time: the riders' resting contacts
-// in their own closed form; the others with the same closed-form impulse and single move as for
-// any isolated contact. A bead that its contact leaves moving with the plate (no restitution
-// phase) starts to ride (neighbour_list.hpp), when the model allows riders: its pairs are carried
-// forward with the rider allowance; while it rides, nothing more. Any other bead joins ws.touched
-// (no other contact touches it), with its pose before.
+// Stages 6, 8 and 9 for the lone plate contacts, one bead at a time. Where the model allows
+// riders (neighbour_list.hpp), a contact without a restitution phase is solved by the resting
+// kernel, as the riders' contacts are, and its bead starts to ride: its pairs are carried
+// forward with the rider allowance; while it rides, nothing more. (The kernel is chosen from the
+// state alone, so a run resumed with no riders continues bitwise.) Any other contact has the
+// closed-form impulse and single move of an isolated contact, and its bead joins ws.touched (no
+// other contact touches it), with its pose before.
 void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double base_z,
                                  double lid_z, SolveReport& report, double& overlap) {
   const double wall_v = m.base_velocity(s.time);
@@ -156,18 +157,21 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
     const std::size_t bead = std::size_t(c.body_a) - m.rod_count;
     bring_bead_forward(ws.spheres, s, bead);
     const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];
-    const Vec3 spin = s.beads.angular_velocity[bead];
-    const double approach = solve_isolated_contact(m, s, c, wall_v, report);
-    overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
+    const double side = c.kind == ContactKind::base ? 1 : -1;
+    const double approach = std::max(0.0, side * (wall_v - velocity.z()));
     if (restitutes(m, c.material, approach) || !list.riders_allowed) {
+      const Vec3 spin = s.beads.angular_velocity[bead];
+      solve_isolated_contact(m, s, c, wall_v, report);
+      overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
       ws.touched.push_back({c.body_a, position, Vec3::Zero(), velocity, spin});
       continue;
     }
+    solve_resting_contact(m, s, bead, side, c.gap, wall_v);
     const double jump = (s.beads.position[bead] - position).norm();
     touch_body(s, ws.spheres, list, c.body_a,
                (s.beads.velocity[bead] - velocity).norm() + list.rider_allowance_speed, jump,
                s.step);
-    start_riding(s, ws.spheres, list, c.body_a, c.kind == ContactKind::base ? 1 : -1);
+    start_riding(s, ws.spheres, list, c.body_a, std::int8_t(side));
   }
   if (!ws.lone_plate.empty() || !ws.resting.empty())
     report.sweeps = std::max(report.sweeps, 1);
@@ -226,7 +230,6 @@ Simulator::~Simulator() = default;
 
 State& Simulator::mutable_state() {
   synchronise();
-  ws_->rod_flights.forget_all();
   ws_->neighbours.stale = true;
   view_step_ = -1;
   return state_;

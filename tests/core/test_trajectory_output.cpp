@@ -259,6 +259,9 @@ json scene(int rods, int beads, double duration = 0.004) {
 }
 
 class Trajectory : public ::testing::Test {
+public:
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
 protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -268,8 +271,6 @@ protected:
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   // Runs `s` to completion into dir_/name; returns the file name.
   std::string run(const json& s, const std::string& name) {
@@ -504,12 +505,12 @@ TEST_F(Trajectory, InterruptedRunLeavesPartialAndCheckpointOnly) {
   EXPECT_EQ(shape(file, "/particles/rods/position/value"), (std::vector<hsize_t>{4, 4, 3}));
 }
 
-TEST_F(Trajectory, ResumedRunIsBitwiseTheUninterruptedRun) {
-  const json s = restart_scene();
-  const std::string whole = run(s, "whole.h5");
+// Runs `s` into dir_/pieces.h5 in three pieces, interrupted after frames 2 and 6 and resumed
+// from the checkpoints, and expects it to hold what the uninterrupted run `whole` holds.
+void expect_resumed_run_is_bitwise(const Trajectory& t, const json& s, const std::string& whole) {
   const Model m = build_model(s, "restart.json");
   RunOptions options;
-  options.output = path("pieces.h5");
+  options.output = t.path("pieces.h5");
   options.checkpoint_every = 1;
   options.stop_after = 3; // interrupted after frame 2
   EXPECT_FALSE(run_simulation(m, options).complete);
@@ -517,17 +518,23 @@ TEST_F(Trajectory, ResumedRunIsBitwiseTheUninterruptedRun) {
   options.stop_after = 7; // interrupted again after frame 6
   options.checkpoint_every = 2;
   EXPECT_FALSE(run_simulation(m, options).complete);
-  EXPECT_FALSE(fs::exists(path("pieces.h5")));
+  EXPECT_FALSE(fs::exists(t.path("pieces.h5")));
   options.stop_after = -1; // to the end
   const RunSummary last = run_simulation(m, options);
   EXPECT_TRUE(last.complete);
   EXPECT_EQ(last.frames, m.total_frames + 1);
-  ASSERT_TRUE(fs::exists(path("pieces.h5")));
-  EXPECT_FALSE(fs::exists(path("pieces.h5.partial")));
-  EXPECT_FALSE(fs::exists(path("pieces.h5.ckpt")));
-  const auto a = contents(whole), b = contents(path("pieces.h5"));
+  ASSERT_TRUE(fs::exists(t.path("pieces.h5")));
+  EXPECT_FALSE(fs::exists(t.path("pieces.h5.partial")));
+  EXPECT_FALSE(fs::exists(t.path("pieces.h5.ckpt")));
+  const auto a = contents(whole), b = contents(t.path("pieces.h5"));
   EXPECT_GT(a.size(), 40u);
   EXPECT_TRUE(same_contents(a, b));
+}
+
+TEST_F(Trajectory, ResumedRunIsBitwiseTheUninterruptedRun) {
+  const json s = restart_scene();
+  const std::string whole = run(s, "whole.h5");
+  expect_resumed_run_is_bitwise(*this, s, whole);
   // The scene is not trivial: rods have turned (noise and collisions) by the end.
   H5 file(H5Fopen(whole.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   const auto omega = doubles(file, "/particles/rods/angular_velocity/value");
@@ -535,6 +542,20 @@ TEST_F(Trajectory, ResumedRunIsBitwiseTheUninterruptedRun) {
   for (std::size_t k = 2; k < omega.size(); k += 3)
     largest = std::max(largest, std::abs(omega[k]));
   EXPECT_GT(largest, 0.0);
+}
+
+TEST_F(Trajectory, ResumedBedWithRidingBeadsIsBitwise) {
+  // Beads resting on the vibrating base ride (core/src/neighbour_list.hpp) for half of every
+  // period, and a run resumed from a checkpoint starts with no riders: frames every 3 ms over
+  // 30 ms meet beads riding. The resting contact of a bead is solved by the riders' kernel
+  // whether it rides or not, so that the resumed run continues bitwise by construction. (Before
+  // that was so, a bead riding at a restart went once through the isolated-contact path, which
+  // rounds differently; this scene, and a stepped probe of the L = 14 bed restarted at step 3000,
+  // happened to give the same bits all the same.)
+  json s = scene(0, 40, 0.03);
+  s["time"]["output_interval"] = 0.003;
+  const std::string whole = run(s, "whole.h5");
+  expect_resumed_run_is_bitwise(*this, s, whole);
 }
 
 TEST_F(Trajectory, ResumeWithAnotherSceneIsRefused) {

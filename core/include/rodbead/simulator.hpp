@@ -21,7 +21,9 @@ struct NumericalError : std::runtime_error {
 // few per cent of a bead bed's step if read around every stage of every step), except the
 // neighbour list's refresh, timed at every step since its rebuilds are rare and costly.
 struct StageTimes {
-  static constexpr std::int64_t kSampleEvery = 16;
+  // Odd, so that the sampled steps fall evenly on the timing wheels' coarse slots (multiples of
+  // 8 steps, where the long waits are filed).
+  static constexpr std::int64_t kSampleEvery = 15;
   double free_flight = 0, spheres = 0, neighbours = 0, narrow_phase = 0, solve = 0, noise = 0,
          projection = 0;
   double total() const {
@@ -50,9 +52,10 @@ public:
   // For changing the state from outside (tests, set-up): the broad phase's bounds no longer
   // hold, so the next step rebuilds the neighbour list and tests every pair and wall.
   State& mutable_state();
-  // Brings every bead's stored position and velocity to the current step. The run loop calls it
-  // at every frame, so that a run resumed from a checkpoint (written at a frame) continues
-  // bitwise as the uninterrupted run; it changes the rounding of what follows, not the physics.
+  // Brings every bead's stored position and velocity to the current step, and has every rod's
+  // next flight start from its angular momentum as the State gives it. The run loop calls it at
+  // every frame, so that a run resumed from a checkpoint (written at a frame) continues bitwise
+  // as the uninterrupted run; it changes the rounding of what follows, not the physics.
   void synchronise();
   void reset_diagnostics();
   const StageTimes& times() const { return times_; }
