@@ -370,7 +370,7 @@ void solve_resting_contact(const Model& m, State& s, std::size_t bead, double si
   const double mu = m.bead_wall.mu;
   Vec3& v = s.beads.velocity[bead];
   Vec3& w = s.beads.angular_velocity[bead];
-  const double approach = std::max(0.0, side * (wall_v - v.z()));
+  const double approach = plate_approach(side, wall_v, v.z());
   v.z() += side * approach;
   if (mu > 0 && approach > 0) {
     const double lever = -side * (m.bead_radius + gap); // r_a's z component

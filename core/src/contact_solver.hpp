@@ -2,6 +2,7 @@
 // Impulse-based resolution of all contacts of one step, simultaneously, by nonsmooth Gauss-Seidel
 // in two phases (compression, then restitution) with an energy guard. The derivation and the
 // reasons for each choice are at the top of contact_solver.cpp.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -68,6 +69,12 @@ inline bool restitutes(const Model& model, const Material& material, double appr
 // returns its approach speed and counts it in `report` if it is left approaching.
 double solve_isolated_contact(const Model& model, State& state, const Contact& contact,
                               double wall_velocity, SolveReport& report);
+
+// The speed at which a bead with vertical velocity v_z approaches the base (side 1) or the lid
+// (side -1) moving at wall_velocity; 0 when it separates.
+inline double plate_approach(double side, double wall_velocity, double v_z) {
+  return std::max(0.0, side * (wall_velocity - v_z));
+}
 
 // Resolves one resting contact of a bead (brought to the current step) with the base (side 1)
 // or the lid (side -1) at surface gap `gap` < 0: what solve_isolated_contact and

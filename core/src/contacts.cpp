@@ -99,6 +99,16 @@ struct WallBounds {
   double gravity;        // mm/s^2
 };
 
+// Surface gaps (mm) of a sphere with centre height z and radius r to the base and to the lid
+// (infinite without a lid); negative when overlapping. Every plate test takes them from here,
+// so that a rider's gap and the same bead's gap from the wheel are the same number.
+struct PlateGaps {
+  double below, above;
+};
+PlateGaps plate_gaps(const Model& m, const WallBounds& w, double z, double r) {
+  return {z - r - w.base_z, m.lid ? w.lid_z - z - r : std::numeric_limits<double>::infinity()};
+}
+
 // Steps until a plate gap g >= 0 can close, from g(t) >= g + rate t - accel t^2 / 2 (mm/s and
 // mm/s^2, rate > 0 opening), with the bounds' margins and the positions' round-off per step.
 std::int64_t plate_wait(const Model& m, double gap, double rate, double accel) {
@@ -113,9 +123,7 @@ std::int64_t test_bead_plates(const Model& m, const Spheres& s, std::size_t i, c
                               const WallBounds& w, std::vector<Contact>& out,
                               std::vector<Contact>* lone,
                               const std::vector<char>* in_pair_contact) {
-  const double r = s.bead_radius;
-  const double below = c[2] - r - w.base_z;
-  const double above = m.lid ? w.lid_z - c[2] - r : std::numeric_limits<double>::infinity();
+  const auto [below, above] = plate_gaps(m, w, c[2], s.bead_radius);
   std::vector<Contact>& plates = lone && m.periodic() &&
                                          !(*in_pair_contact)[std::size_t(s.body(i))] &&
                                          !(below < 0 && above < 0)
@@ -144,12 +152,11 @@ std::int64_t test_bead_plates(const Model& m, const Spheres& s, std::size_t i, c
 
 // The plate contacts of every sphere of rod `rod`.
 void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const WallBounds& w,
-                        double lid_z, std::vector<Contact>& out) {
+                        std::vector<Contact>& out) {
   const SphereCentre* sphere = &s.rod_centre[rod * s.per_rod];
   for (std::size_t k = 0; k < s.per_rod; ++k) {
     const Centre c{{sphere[k].x, sphere[k].y, sphere[k].z}};
-    const double below = c[2] - sphere[k].radius - w.base_z;
-    const double above = lid_z - c[2] - sphere[k].radius;
+    const auto [below, above] = plate_gaps(m, w, c[2], sphere[k].radius);
     if (below < 0)
       out.push_back(plate_contact(m, s, rod * s.per_rod + k, true, c, w.base_z, below));
     if (above < 0)
@@ -175,7 +182,7 @@ void test_rod_plates(const Model& m, const Spheres& s, const WallBounds& w,
     }
     if (lowest - w.base_z >= kRoundoff && lid_z - highest >= kRoundoff)
       continue;
-    rod_plate_contacts(m, s, rod, w, lid_z, out);
+    rod_plate_contacts(m, s, rod, w, out);
   }
 }
 
@@ -224,16 +231,15 @@ std::int64_t test_walls(const Model& m, const Spheres& s, std::size_t i, const W
 // The riders' plate tests (neighbour_list.hpp): a rider still touching its plate, and nothing
 // else, gives a resting contact; one that has lifted off or touches a sphere leaves the riders
 // and is tested from the wheel at this step. Returns the number tested.
-std::uint64_t test_riders(const Spheres& s, NeighbourList& list, const WallBounds& w,
-                          std::int64_t now, const std::vector<char>& paired,
+std::uint64_t test_riders(const Model& m, const Spheres& s, NeighbourList& list,
+                          const WallBounds& w, std::int64_t now, const std::vector<char>& paired,
                           std::vector<RestingContact>& resting) {
   std::size_t kept = 0;
-  const double r = s.bead_radius;
   for (const std::int32_t i : list.riders) {
     const std::int32_t body = s.body(std::size_t(i));
-    const Centre c = s.centre(std::size_t(i));
+    const PlateGaps gaps = plate_gaps(m, w, s.centre(std::size_t(i))[2], s.bead_radius);
     const std::int8_t side = list.riding[std::size_t(body)];
-    const double gap = side > 0 ? c[2] - r - w.base_z : w.lid_z - c[2] - r;
+    const double gap = side > 0 ? gaps.below : gaps.above;
     if (paired[std::size_t(body)] || !(gap < 0)) {
       list.riding[std::size_t(body)] = 0;
       list.wall_schedule.bring_forward(i, now);
@@ -310,8 +316,7 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
   for (std::size_t i = 0; i < s.size(); ++i)
     test_walls(m, s, i, w, all);
   for (std::size_t rod = 0; rod < s.rod_count; ++rod) // every sphere, not only the extremes
-    rod_plate_contacts(m, s, rod, w, m.lid ? w.lid_z : std::numeric_limits<double>::infinity(),
-                       all);
+    rod_plate_contacts(m, s, rod, w, all);
   const std::size_t total = all.size();
   return misses + (total > found ? total - found : 0);
 }
@@ -335,7 +340,7 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
                      m.amplitude * m.omega() * m.omega(), m.gravity};
   const std::size_t pairs = contacts.size();
   test_rod_plates(m, s, w, contacts);
-  const std::uint64_t ridden = test_riders(s, list, w, now, paired, resting);
+  const std::uint64_t ridden = test_riders(m, s, list, w, now, paired, resting);
   std::uint64_t bead_tests = ridden;
   const std::uint64_t wall_tests = list.wall_schedule.for_due(now, [&](std::int32_t i) {
     bead_tests += !s.is_rod_sphere(std::size_t(i));

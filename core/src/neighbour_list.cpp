@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace rodbead {
 namespace {
@@ -58,8 +59,7 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
     ++list.cell_start[list.sphere_cell[i] + 1];
     list.binned[i] = {x, y, s.radius(i), s.body(i), std::int32_t(i), image_x, image_y};
   }
-  for (std::size_t c = 1; c < list.cell_start.size(); ++c)
-    list.cell_start[c] += list.cell_start[c - 1];
+  std::partial_sum(list.cell_start.begin(), list.cell_start.end(), list.cell_start.begin());
   list.cell_fill.assign(list.cell_start.begin(), list.cell_start.end() - 1);
   list.binned_scratch.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i)
@@ -126,8 +126,7 @@ void sort_pairs(const Spheres& s, NeighbourList& list) {
   start.assign(s.size() + 1, 0);
   for (const SpherePair& p : list.pairs)
     ++start[std::size_t(p.first) + 1];
-  for (std::size_t i = 1; i < start.size(); ++i)
-    start[i] += start[i - 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
   list.pair_scratch.resize(list.pairs.size());
   for (const SpherePair& p : list.pairs)
     list.pair_scratch[std::size_t(start[std::size_t(p.first)]++)] = p;
@@ -148,8 +147,7 @@ void index_pairs_by_sphere(const Spheres& s, NeighbourList& list) {
     ++list.pair_start[p.first + 1];
     ++list.pair_start[p.second + 1];
   }
-  for (std::size_t i = 1; i < list.pair_start.size(); ++i)
-    list.pair_start[i] += list.pair_start[i - 1];
+  std::partial_sum(list.pair_start.begin(), list.pair_start.end(), list.pair_start.begin());
   list.sphere_fill.assign(list.pair_start.begin(), list.pair_start.end() - 1);
   list.pair_index.resize(2 * list.pairs.size());
   for (std::size_t p = 0; p < list.pairs.size(); ++p) {

@@ -15,6 +15,7 @@
 // finish what is left, which is small, so their bias is too.
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "bodies.hpp"
 #include "contact_solver.hpp"
@@ -227,10 +228,8 @@ const std::vector<Island>& group_islands(const std::vector<Contact>& contacts,
                        1];
   for (std::size_t i = 0; i < slots; ++i)
     ++ws.body_start[std::size_t(find_root(ws.parent, int(i))) + 1];
-  for (std::size_t i = 0; i < slots; ++i) {
-    ws.contact_start[i + 1] += ws.contact_start[i];
-    ws.body_start[i + 1] += ws.body_start[i];
-  }
+  std::partial_sum(ws.contact_start.begin(), ws.contact_start.end(), ws.contact_start.begin());
+  std::partial_sum(ws.body_start.begin(), ws.body_start.end(), ws.body_start.begin());
   ws.islands.clear();
   for (std::size_t i = 0; i < slots; ++i)
     if (ws.parent[i] == int(i))

@@ -158,7 +158,7 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
     bring_bead_forward(ws.spheres, s, bead);
     const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];
     const double side = c.kind == ContactKind::base ? 1 : -1;
-    const double approach = std::max(0.0, side * (wall_v - velocity.z()));
+    const double approach = plate_approach(side, wall_v, velocity.z());
     if (restitutes(m, c.material, approach) || !list.riders_allowed) {
       const Vec3 spin = s.beads.angular_velocity[bead];
       solve_isolated_contact(m, s, c, wall_v, report);
