@@ -44,6 +44,7 @@
 // e <= 1 the normal impulse cannot raise the energy and the tangential impulse only brings u_t
 // towards zero.
 #include "contact_solver.hpp"
+#include "islands.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -107,12 +108,6 @@ void apply_impulse(SolverWorkspace& ws, const ContactConstraint& c, const Vec3& 
   b.w -= b.inverse_inertia * c.rb.cross(p);
 }
 
-int find_island(std::vector<int>& parent, int i) {
-  while (parent[i] != i)
-    i = parent[i] = parent[parent[i]];
-  return i;
-}
-
 ContactConstraint make_constraint(const Model& m, const State& s, const Contact& contact,
                                   double wall_v, SolverWorkspace& ws) {
   ContactConstraint c;
@@ -125,7 +120,7 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   if (c.b >= 0) {
     c.rb = contact.point - (body_position(m, s, contact.body_b) + contact.shift_b);
     k += body_k(ws.bodies[c.b], c.rb);
-    ws.island_parent[find_island(ws.island_parent, c.b)] = find_island(ws.island_parent, c.a);
+    join_islands(ws.island_parent, c.a, c.b);
   } else {
     c.rb = Vec3::Zero();
   }
@@ -424,7 +419,7 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   if (ws.constraints.empty())
     return report;
   for (auto& b : ws.bodies)
-    b.island = find_island(ws.island_parent, b.island);
+    b.island = find_root(ws.island_parent, b.island);
   order_by_island(ws);
 
   report.sweeps = std::max(report.sweeps, run_sweeps(m, ws, wall_v, false));

@@ -19,6 +19,7 @@
 
 #include "bodies.hpp"
 #include "contact_solver.hpp"
+#include "islands.hpp"
 
 namespace rodbead {
 namespace {
@@ -190,32 +191,24 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
   return moved;
 }
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[std::size_t(i)] != i)
-    i = parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
-  return i;
-}
-
 // The general contacts (after the isolated ones in `order`) grouped into islands, bodies linked
 // by contacts, each island's contacts in contact order. Islands share no body, so each is swept
 // to its own convergence: the result is that of sweeping all contacts together (a resolved
 // contact moves nothing), without evaluating the resolved islands' contacts again.
 const std::vector<Island>& group_islands(const std::vector<Contact>& contacts,
                                          const ContactOrder& order, ProjectionWorkspace& ws) {
-  ws.parent.clear();
   for (std::size_t k = order.isolated; k < order.index.size(); ++k) {
     const Contact& c = contacts[std::size_t(order.index[k])];
-    const int a = slot(ws, c.body_a);
-    ws.parent.resize(ws.bodies.size(), -1);
-    if (ws.parent[std::size_t(a)] < 0)
-      ws.parent[std::size_t(a)] = a;
-    if (c.body_b < 0)
-      continue;
-    const int b = slot(ws, c.body_b);
-    ws.parent.resize(ws.bodies.size(), -1);
-    if (ws.parent[std::size_t(b)] < 0)
-      ws.parent[std::size_t(b)] = b;
-    ws.parent[std::size_t(find_root(ws.parent, b))] = find_root(ws.parent, a);
+    slot(ws, c.body_a);
+    if (c.body_b >= 0)
+      slot(ws, c.body_b);
+  }
+  ws.parent.resize(ws.bodies.size());
+  std::iota(ws.parent.begin(), ws.parent.end(), 0);
+  for (std::size_t k = order.isolated; k < order.index.size(); ++k) {
+    const Contact& c = contacts[std::size_t(order.index[k])];
+    if (c.body_b >= 0)
+      join_islands(ws.parent, ws.local_index[c.body_a], ws.local_index[c.body_b]);
   }
   // Counting sorts by root slot: contacts in contact order, bodies in slot order.
   const std::size_t slots = ws.bodies.size();
