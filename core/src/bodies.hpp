@@ -33,6 +33,13 @@ inline Mat3 rod_inverse_inertia(const Model& m, const Vec3& axis) {
          (m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) * axis * axis.transpose();
 }
 
+// Angular momentum of a rod (a symmetric top) with axis a spinning at w, about its centre:
+// L = I_perp w + (I_axis - I_perp) (w . a) a.
+inline Vec3 rod_angular_momentum(double inertia_perp, double inertia_axis, const Vec3& w,
+                                 const Vec3& a) {
+  return inertia_perp * w + (inertia_axis - inertia_perp) * w.dot(a) * a;
+}
+
 inline Mat3 body_inertia(const Model& m, const State& s, int body) {
   return is_rod(m, body) ? rod_inertia(m, s.rods.axis[body])
                          : Mat3(Mat3::Identity() * m.bead_inertia);

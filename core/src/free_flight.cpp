@@ -29,7 +29,7 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
     Vec3& a = rods.axis[r];
     RodFlights::Flight& f = flights.flight[r];
     if (!f.known) {
-      const Vec3 L = ip * w + (ia - ip) * w.dot(a) * a;
+      const Vec3 L = rod_angular_momentum(ip, ia, w, a);
       f.momentum = L.norm();
       f.unit_momentum = f.momentum > 0 ? Vec3(L * (1 / f.momentum)) : Vec3(Vec3::Zero());
       const double angle = f.momentum * rate;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "bodies.hpp"
+
 namespace rodbead {
 namespace {
 
@@ -218,7 +220,7 @@ double horizontal_speed_bound(const NeighbourList& list, const State& state, con
     const Vec3& w = state.rods.angular_velocity[body];
     const Vec3& a = state.rods.axis[body];
     const double ip = list.rod_inertia_perp;
-    const Vec3 L = ip * w + (list.rod_inertia_axis - ip) * w.dot(a) * a;
+    const Vec3 L = rod_angular_momentum(ip, list.rod_inertia_axis, w, a);
     const double swing = (std::abs(L.z()) + s.rod_tilt_bound * planar_length(L.x(), L.y())) / ip;
     return planar_length(v.x(), v.y()) + swing * s.rod_reach;
   }
