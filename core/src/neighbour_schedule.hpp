@@ -21,22 +21,14 @@ public:
 
   // Every one of `items` from `first` on due at step `now`, those before it off the wheel.
   void reset(std::size_t items, std::int64_t now, std::size_t first = 0) {
-    slots_.resize(kSlots);
-    for (auto& slot : slots_)
-      slot.clear();
-    due_step_.assign(items, INT64_MAX);
-    std::fill(due_step_.begin() + std::ptrdiff_t(std::min(first, items)), due_step_.end(), now);
-    auto& slot = slots_[std::size_t(now & (kSlots - 1))];
+    clear(items);
     for (std::size_t i = first; i < items; ++i)
-      slot.push_back(std::int32_t(i));
+      file(std::int32_t(i), now);
   }
   // Files each of `items` under due(item), a step in [now, now + kHorizon] (when the items are
   // renumbered: a rebuilt neighbour list keeps the schedules of the pairs it had).
   template <class F> void refile(std::size_t items, std::int64_t now, F due) {
-    slots_.resize(kSlots);
-    for (auto& slot : slots_)
-      slot.clear();
-    due_step_.resize(items);
+    clear(items);
     for (std::size_t i = 0; i < items; ++i)
       file(std::int32_t(i), std::clamp(due(i), now, now + kHorizon));
   }
@@ -72,6 +64,13 @@ private:
   static std::int64_t due(std::int64_t now, std::int64_t steps) {
     steps = steps < 1 ? 1 : steps > kHorizon ? kHorizon : steps;
     return steps < kFine ? now + steps : (now + steps) & ~(kCoarse - 1);
+  }
+  // Empty slots, and `items` items none of which is on the wheel.
+  void clear(std::size_t items) {
+    slots_.resize(kSlots);
+    for (auto& slot : slots_)
+      slot.clear();
+    due_step_.assign(items, INT64_MAX);
   }
   void file(std::int32_t item, std::int64_t step) {
     due_step_[std::size_t(item)] = step;
