@@ -108,6 +108,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
           {"pairs_per_step", double(after.pair_checks - before.pair_checks) / steps},
           {"neighbour_rebuilds", after.neighbour_rebuilds - before.neighbour_rebuilds},
           {"drift_measurements", after.drift_measurements - before.drift_measurements},
+          {"coulomb_fallbacks", after.coulomb_fallbacks - before.coulomb_fallbacks},
           {"stage_fraction", stage_fractions(sim.times())},
           {"build", nlohmann::json::parse(build_info_json("rodbead bench", {"core"}))["identity"]}};
 }

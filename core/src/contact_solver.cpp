@@ -35,6 +35,17 @@
 // Contacts approaching slower than the restitution threshold (a resting contact builds up about
 // (1 + Gamma) g dt per step) are perfectly inelastic: no micro-bouncing of resting contacts.
 //
+// A contact alone in its island (most often a rod's sphere on a plate: 7 of the flock's 8 islands
+// per step) is solved exactly instead, phase by phase (coulomb_impulse): the normal target is
+// reached exactly, and the friction either sticks or slides exactly opposite to the final slip
+// (maximal dissipation), a root in one variable. That is the law the Gauss-Seidel fixed point
+// stands for; Gauss-Seidel with its energy line search can stall short of it on an eccentric
+// contact (the line search stops at a zero step although the impulse is not Coulomb's: in random
+// rod-plate impacts with e = 0, 5 % ended "sticking" while still slipping at up to 3 mm/s, and
+// one still approaching; tests/core/test_contact_solver.cpp). Where the exact law has no solution
+// (no approach to stop, or no convergence) the phase falls back to Gauss-Seidel, counted in
+// WorkCounters::coulomb_fallbacks.
+//
 // Isolated sphere contacts (most contacts of a bead bed: a bead on a plate, two beads meeting,
 // with neither bead touching anything else this step) take a closed-form path. Both lever arms
 // lie along n, so K is diagonal in (n, t):  k_n = 1/m_a + 1/m_b,
@@ -48,6 +59,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rodbead {
 namespace {
@@ -171,18 +183,148 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, b
   return step * k_dp.norm();
 }
 
+// Gauss-Seidel for a contact alone in its island, in contact coordinates: in the basis
+// B = (n, t1, t2) an impulse change dP changes the contact's relative velocity by W dP, with
+// W = B^T K B, so solve_contact's updates can run on the contact velocity and the impulse alone,
+// and the bodies take the phase's impulse once at the end. The updates, the line search and the
+// stopping rule are solve_contact's. Returns the sweeps used, at most `cap`. (The fallback of
+// solve_lone_contact below.)
+int sweep_lone_contact(const Model& m, SolverWorkspace& ws, ContactConstraint& c, const Mat3& basis,
+                       const Mat3& w, double wall_v, bool restitution, int cap) {
+  Vec3 u = basis.transpose() * relative_velocity(ws, c, wall_v);
+  double& pn = restitution ? c.pn_restitution : c.pn_compression;
+  const double target = restitution ? c.restitution_target : 0.0;
+  Vec3 phase_impulse = Vec3::Zero(); // in contact coordinates
+  int sweep = 1;
+  for (; sweep <= cap; ++sweep) {
+    const double dpn = std::max(pn - (u.x() - target) / c.normal_mass_inv, 0.0) - pn;
+    Eigen::Vector2d dpt = Eigen::Vector2d::Zero();
+    if (c.mu > 0) {
+      const Eigen::Vector2d ut(u.y() + dpn * w(1, 0), u.z() + dpn * w(2, 0));
+      const double radius = c.mu * (c.pn_compression + c.pn_restitution + dpn);
+      Eigen::Vector2d pt = c.pt - c.tangent_mass * ut;
+      if (pt.norm() > radius)
+        pt *= radius / pt.norm();
+      dpt = pt - c.pt;
+    }
+    const Vec3 dp(dpn, dpt.x(), dpt.y());
+    const Vec3 w_dp = w * dp;
+    double step = 1;
+    if (!restitution) {
+      const double slope = dp.dot(u), curvature = dp.dot(w_dp);
+      step = slope >= 0 ? 0.0 : curvature > 0 ? std::min(1.0, -slope / curvature) : 1.0;
+    }
+    pn += step * dpn;
+    c.pt += step * dpt;
+    u += step * w_dp;
+    phase_impulse += step * dp;
+    if (step * w_dp.norm() <= m.velocity_tolerance)
+      break;
+  }
+  apply_impulse(ws, c, basis * phase_impulse);
+  return std::min(sweep, cap);
+}
+
+// Coulomb's law for one contact, exactly. In contact coordinates, with b = u0 - W P0 (u0 the
+// contact velocity at the start of the phase, P0 the impulse before it), the total impulse P at
+// the phase's end leaves the contact velocity u = b + W P with u_n = target, and either sticks
+// (u_t = 0 with |P_t| <= mu P_n) or slides with its friction opposite to the final slip
+// (maximal dissipation): u_t = -(1/s) P_t with s > 0 and |P_t| = mu P_n. The normal row gives
+//     P_n = p0 - g . P_t,   p0 = (target - b_n) / W_nn,   g = W_nt / W_nn,
+// and then the tangential rows u_t = c + A P_t, with c = b_t + W_tn p0 and A = W_tt -
+// W_tn W_nt / W_nn (the Schur complement: symmetric positive definite). Sticking is
+// P_t = -A^-1 c. Sliding is
+//     P_t(s) = -s (s A + 1)^-1 c,   h(s) = |P_t(s)| - mu (p0 - g . P_t(s)) = 0,
+// with h(0) = -mu p0 < 0 and h(s) -> (the sticking impulse's excess over the cone) > 0 as s grows,
+// so a root lies between. For small mu it lies where s A << 1, P_t ~ -s c: h is then nearly
+// linear in s, and Newton's method from s0 = mu p0 / (|c| - mu g . c) converges in a few steps;
+// it is kept inside the bracket of the signs seen so far (bisection where it would leave it), and
+// stops when h is at round-off (1e-15 mu p0) or the step is (1e-14 s).
+// Returns false where p0 <= 0 (no approach to stop) or the iteration does not converge.
+bool coulomb_impulse(const Mat3& w, const Vec3& b, double mu, double target, Vec3& p) {
+  const double p0 = (target - b.x()) / w(0, 0);
+  if (!(p0 > 0))
+    return false;
+  if (mu == 0) {
+    p = Vec3(p0, 0, 0);
+    return true;
+  }
+  const Eigen::Vector2d g(w(0, 1) / w(0, 0), w(0, 2) / w(0, 0));
+  const Eigen::Vector2d c(b.y() + w(1, 0) * p0, b.z() + w(2, 0) * p0);
+  const double a11 = w(1, 1) - w(1, 0) * g.x(), a12 = w(1, 2) - w(1, 0) * g.y(),
+               a22 = w(2, 2) - w(2, 0) * g.y();
+  const double det_a = a11 * a22 - a12 * a12;
+  const Eigen::Vector2d stick(-(a22 * c.x() - a12 * c.y()) / det_a,
+                              -(a11 * c.y() - a12 * c.x()) / det_a);
+  if (stick.norm() <= mu * (p0 - g.dot(stick))) {
+    p = Vec3(p0 - g.dot(stick), stick.x(), stick.y());
+    return true;
+  }
+  // P_t(s) solves (s A + 1) P_t = -s c; its derivative (s A + 1) P_t' = -(c + A P_t).
+  auto solve = [&](double s, const Eigen::Vector2d& rhs) {
+    const double m11 = s * a11 + 1, m12 = s * a12, m22 = s * a22 + 1, det = m11 * m22 - m12 * m12;
+    return Eigen::Vector2d((m22 * rhs.x() - m12 * rhs.y()) / det,
+                           (m11 * rhs.y() - m12 * rhs.x()) / det);
+  };
+  const double slope0 = c.norm() - mu * g.dot(c);
+  double s = slope0 > 0 ? mu * p0 / slope0 : 1 / (a11 + a22);
+  double lo = 0, hi = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::Vector2d pt = solve(s, -s * c);
+    const double size = pt.norm(), value = size - mu * (p0 - g.dot(pt));
+    if (std::abs(value) <= 1e-15 * mu * p0) {
+      p = Vec3(p0 - g.dot(pt), pt.x(), pt.y());
+      return p.x() > 0;
+    }
+    (value < 0 ? lo : hi) = s;
+    const Eigen::Vector2d dpt =
+        solve(s, -(c + Eigen::Vector2d(a11 * pt.x() + a12 * pt.y(), a12 * pt.x() + a22 * pt.y())));
+    const double derivative = (size > 0 ? pt.dot(dpt) / size : 0) + mu * g.dot(dpt);
+    double next = derivative > 0 ? s - value / derivative : -1;
+    if (!(next > lo && next < hi))
+      next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * s;
+    const bool converged = std::abs(next - s) <= 1e-14 * s;
+    s = next;
+    if (converged) {
+      const Eigen::Vector2d slip_impulse = solve(s, -s * c);
+      p = Vec3(p0 - g.dot(slip_impulse), slip_impulse.x(), slip_impulse.y());
+      return p.x() > 0;
+    }
+  }
+  return false;
+}
+
+// A contact alone in its island (most often a rod's sphere on a plate) is solved exactly: each
+// phase's impulse is Coulomb's law's (coulomb_impulse), the phase's normal target reached
+// exactly. Where that has no solution, or would need the normal impulse to shrink, the phase
+// falls back to Gauss-Seidel (counted in `fallbacks`). Returns the sweeps used.
+int solve_lone_contact(const Model& m, SolverWorkspace& ws, ContactConstraint& c, double wall_v,
+                       bool restitution) {
+  Mat3 basis;
+  basis << c.n, c.t1, c.t2;
+  const Mat3 w = basis.transpose() * c.k * basis;
+  const Vec3 u0 = basis.transpose() * relative_velocity(ws, c, wall_v);
+  const Vec3 p0(c.pn_compression, c.pt.x(), c.pt.y());
+  const double target = restitution ? c.restitution_target : 0.0;
+  if (!restitution && u0.x() >= 0)
+    return 1; // not approaching: no impulse (as Gauss-Seidel's first update finds)
+  Vec3 p;
+  if (!coulomb_impulse(w, u0 - w * p0, c.mu, target, p) || !(p.x() >= p0.x())) {
+    ++ws.lone_fallbacks;
+    return sweep_lone_contact(m, ws, c, basis, w, wall_v, restitution, m.max_sweeps);
+  }
+  (restitution ? c.pn_restitution : c.pn_compression) = p.x() - p0.x();
+  c.pt = Eigen::Vector2d(p.y(), p.z());
+  apply_impulse(ws, c, basis * (p - p0));
+  return 1;
+}
+
 // Sweeps one island's constraints (indices [begin, end) of ws.island_order) until no update
 // changes a contact velocity by more than the tolerance, or the cap; returns the sweeps used.
 int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::size_t end,
                  double wall_v, bool restitution) {
-  // One bead on one wall: normal and tangent decouple (K is diagonal in n, t for a sphere on a
-  // plane), so a single update is the exact solution and no confirming sweep is needed.
   if (end - begin == 1) {
-    ContactConstraint& c = ws.constraints[ws.island_order[begin]];
-    if (c.b < 0 && !is_rod(m, ws.bodies[c.a].body)) {
-      solve_contact(ws, c, wall_v, restitution);
-      return 1;
-    }
+    return solve_lone_contact(m, ws, ws.constraints[ws.island_order[begin]], wall_v, restitution);
   }
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
@@ -432,6 +574,8 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   if (any_impact)
     report.sweeps += run_sweeps(m, ws, wall_v, true);
   report.energy_clamps = guard_energy(ws, wall_v);
+  report.coulomb_fallbacks = ws.lone_fallbacks;
+  ws.lone_fallbacks = 0;
 
   for (const auto& c : ws.constraints)
     if (relative_velocity(ws, c, wall_v).dot(c.n) < -m.velocity_tolerance)

@@ -45,12 +45,14 @@ struct SolverWorkspace {
   std::vector<int> island_parent;
   std::vector<int> island_order; // constraint indices grouped by island
   std::vector<double> island_energy_before, island_a, island_b, island_energy_compressed;
+  std::uint64_t lone_fallbacks = 0; // phases of lone contacts left to Gauss-Seidel, this solve
 };
 
 struct SolveReport {
   int sweeps = 0;               // compression + restitution sweeps
   std::uint64_t unresolved = 0; // contacts still approaching faster than the tolerance
   std::uint64_t energy_clamps = 0;
+  std::uint64_t coulomb_fallbacks = 0; // lone contacts' phases without an exact Coulomb solution
 };
 
 // Resolves velocities for `contacts` at wall velocity `wall_velocity` (base, lid and side walls

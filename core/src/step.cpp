@@ -195,6 +195,7 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
     report.sweeps = std::max(report.sweeps, general.sweeps);
     report.unresolved += general.unresolved;
     report.energy_clamps += general.energy_clamps;
+    s.work.coulomb_fallbacks += general.coulomb_fallbacks;
   }
   {
     StageTimer t(times.noise, timed);

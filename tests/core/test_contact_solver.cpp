@@ -240,3 +240,111 @@ TEST(ContactSolver, FrictionlessElasticRodPlateImpactConservesEnergy) {
   for (int i = 0; i < 300; ++i)
     EXPECT_NEAR(random_impact(rng, m, 2), 0, 1e-9);
 }
+
+namespace {
+
+// A rod with a random pose and velocities whose lowest sphere just touches a still base
+// (approaching it), resolved once. Returns the impulse the base gave and the relative velocity of
+// the contact point before and after, from the rod's momentum change and its rigid-body
+// velocities (not from the solver's own records), and K, built here from the rod's mass and
+// inertia tensor.
+struct RodPlateImpact {
+  Vec3 impulse, u_before, u_after;
+  Mat3 k;
+};
+
+RodPlateImpact rod_on_base(std::mt19937_64& rng, const Model& m) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (;;) {
+    State s = rodbead::testing::empty_state(m);
+    s.rods.position[0] = Vec3(30, 30, 5);
+    s.rods.axis[0] = random_unit(rng);
+    s.rods.velocity[0] = 50 * Vec3(u(rng), u(rng), u(rng));
+    s.rods.angular_velocity[0] = 100 * Vec3(u(rng), u(rng), u(rng));
+    int lowest = 0;
+    double bottom = 1e9;
+    for (int q = 0; q < 13; ++q) {
+      const double z =
+          (s.rods.position[0] + m.rod.offset[q] * s.rods.axis[0]).z() - m.rod.radius[q];
+      if (z < bottom) {
+        bottom = z;
+        lowest = q;
+      }
+    }
+    const double base_z = bottom + 1e-7;
+    const Vec3 centre = s.rods.position[0] + m.rod.offset[lowest] * s.rods.axis[0];
+    const Vec3 r = Vec3(centre.x(), centre.y(), base_z) - s.rods.position[0];
+    auto point_velocity = [&]() -> Vec3 {
+      return s.rods.velocity[0] + s.rods.angular_velocity[0].cross(r);
+    };
+    const Vec3 before = point_velocity();
+    if (before.z() >= 0)
+      continue; // separating: nothing to resolve
+    const Vec3 v0 = s.rods.velocity[0];
+    const Mat3 rx = (Mat3() << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0).finished();
+    const Vec3 a = s.rods.axis[0];
+    const Mat3 inertia = m.rod.inertia_perp * Mat3::Identity() +
+                         (m.rod.inertia_axis - m.rod.inertia_perp) * a * a.transpose();
+    const Mat3 k = Mat3::Identity() / m.rod.mass - rx * inertia.inverse() * rx;
+    resolve(m, s, base_z, 0);
+    return {m.rod.mass * (s.rods.velocity[0] - v0), before, point_velocity(), k};
+  }
+}
+
+} // namespace
+
+TEST(ContactSolver, RodsLoneEccentricContactObeysCoulombsLawExactly) {
+  // A rod touching the base with one off-centre sphere: its contact is alone in its island and
+  // solved exactly (contact_solver.cpp). For e = 0, whatever the pose, the impulse P must act at
+  // the contact point (the change of the contact velocity is K P), lie in the Coulomb cone
+  // (P_n >= 0, |P_t| <= mu P_n) and leave u_n' = 0; a sticking contact (|P_t| < mu P_n) ends at
+  // rest, a sliding one with its friction exactly opposite to its final slip (maximal
+  // dissipation). Tolerances are round-off: K P to 1e-9 relative (K is built here independently,
+  // with the inverse of the inertia tensor), velocities to 1e-9 of the impact speed, the
+  // alignment to 1e-9. (Before the exact solve, Gauss-Seidel with its energy line search could
+  // stall: 30 of these 600 impacts ended sliding at up to 3 mm/s while "sticking", one still
+  // approaching at 0.29 mm/s, seven separating faster than the cone relaxation's mu |u_t'|.)
+  std::mt19937_64 rng(23);
+  int sticking = 0, sliding = 0;
+  for (double mu : {0.05, 0.5, 10.0}) {
+    const Model m = impact_model(mu, 0.0, 2);
+    for (int i = 0; i < 200; ++i) {
+      const RodPlateImpact impact = rod_on_base(rng, m);
+      const Vec3 change = impact.u_after - impact.u_before;
+      const double scale = impact.u_before.norm();
+      EXPECT_NEAR((change - impact.k * impact.impulse).norm(), 0, 1e-9 * change.norm());
+      const double pn = impact.impulse.z();
+      const Eigen::Vector2d pt(impact.impulse.x(), impact.impulse.y());
+      const Eigen::Vector2d ut(impact.u_after.x(), impact.u_after.y());
+      EXPECT_GT(pn, 0);
+      EXPECT_NEAR(impact.u_after.z(), 0, 1e-9 * scale) << "mu " << mu;
+      EXPECT_LE(pt.norm(), mu * pn * (1 + 1e-9));
+      if (pt.norm() < mu * pn * (1 - 1e-9)) {
+        ++sticking;
+        EXPECT_NEAR(ut.norm(), 0, 1e-9 * scale) << "mu " << mu;
+      } else {
+        ++sliding;
+        EXPECT_NEAR(ut.normalized().dot(pt.normalized()), -1, 1e-9) << "mu " << mu;
+      }
+    }
+  }
+  // Both regimes are exercised (measured: 196 sticking, 404 sliding).
+  EXPECT_GT(sticking, 100);
+  EXPECT_GT(sliding, 100);
+}
+
+TEST(ContactSolver, RodsLoneFrictionlessContactFollowsNewtonsLaw) {
+  // e = 0.3, mu = 0: a single frictionless contact cannot gain energy, so Newton's law holds
+  // exactly however eccentric the contact: u_n' = e u_n^-, and the tangential velocity changes
+  // only through K's coupling (the test above checks K P).
+  std::mt19937_64 rng(29);
+  const Model m = impact_model(0.0, 0.3, 2);
+  for (int i = 0; i < 300; ++i) {
+    const RodPlateImpact impact = rod_on_base(rng, m);
+    const double approach = -impact.u_before.z();
+    if (approach <= m.restitution_threshold)
+      continue;
+    EXPECT_NEAR(impact.u_after.z(), 0.3 * approach, 1e-9 * impact.u_before.norm());
+    EXPECT_NEAR(std::hypot(impact.impulse.x(), impact.impulse.y()), 0, 1e-12 * impact.impulse.z());
+  }
+}

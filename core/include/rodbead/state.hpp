@@ -48,6 +48,9 @@ struct WorkCounters {
   std::uint64_t neighbour_rebuilds = 0, noise_draws = 0, solver_sweeps = 0;
   std::uint64_t drift_measurements = 0; // the list's drift bound measured instead of a rebuild
   std::uint64_t schedule_misses = 0;    // counted only with Model::check_schedule
+  // Phases of contacts alone in their island that Coulomb's law had no exact solution for
+  // (Painleve's case) and Gauss-Seidel resolved instead (contact_solver.cpp).
+  std::uint64_t coulomb_fallbacks = 0;
 };
 
 struct State {
