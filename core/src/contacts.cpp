@@ -153,10 +153,9 @@ std::int64_t test_bead_plates(const Model& m, const Spheres& s, std::size_t i, c
 // The plate contacts of every sphere of rod `rod`.
 void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const WallBounds& w,
                         std::vector<Contact>& out) {
-  const SphereCentre* sphere = &s.rod_centre[rod * s.per_rod];
   for (std::size_t k = 0; k < s.per_rod; ++k) {
-    const Centre c{{sphere[k].x, sphere[k].y, sphere[k].z}};
-    const auto [below, above] = plate_gaps(m, w, c[2], sphere[k].radius);
+    const Centre c = s.rod_sphere_centre(rod, k);
+    const auto [below, above] = plate_gaps(m, w, c[2], s.rod_radius[rod * s.per_rod + k]);
     if (below < 0)
       out.push_back(plate_contact(m, s, rod * s.per_rod + k, true, c, w.base_z, below));
     if (above < 0)
@@ -174,11 +173,13 @@ void test_rod_plates(const Model& m, const Spheres& s, const WallBounds& w,
                      std::vector<Contact>& out) {
   const double lid_z = m.lid ? w.lid_z : std::numeric_limits<double>::infinity();
   for (std::size_t rod = 0; rod < s.rod_count; ++rod) {
-    const SphereCentre* sphere = &s.rod_centre[rod * s.per_rod];
+    const double z = s.rod_position[rod].z(), a_z = s.rod_axis[rod].z();
+    const double* radius = &s.rod_radius[rod * s.per_rod];
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     for (const std::int32_t k : s.rod_extremes) {
-      lowest = std::min(lowest, sphere[k].z - sphere[k].radius);
-      highest = std::max(highest, sphere[k].z + sphere[k].radius);
+      const double height = z + s.rod_signed_offset[std::size_t(k)] * a_z; // as rod_sphere_centre
+      lowest = std::min(lowest, height - radius[k]);
+      highest = std::max(highest, height + radius[k]);
     }
     if (lowest - w.base_z >= kRoundoff && lid_z - highest >= kRoundoff)
       continue;

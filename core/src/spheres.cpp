@@ -17,8 +17,8 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
   spheres.now = start;
   spheres.dt = model.dt;
   spheres.gravity = model.gravity;
-  spheres.rod_centre.assign(spheres.rod_spheres, SphereCentre{0, 0, 0, 0});
-  spheres.rod_swing.assign(spheres.rod_spheres, 0.0);
+  spheres.rod_spin.assign(model.rod_count, 0.0);
+  spheres.rod_radius.resize(spheres.rod_spheres);
   spheres.rod_offset.resize(per_rod);
   spheres.rod_signed_offset.assign(model.rod.offset.begin(), model.rod.offset.begin() + per_rod);
   for (std::size_t k = 0; k < per_rod; ++k)
@@ -33,7 +33,7 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
     spheres.rod_reach = std::max(spheres.rod_reach, offset);
   for (std::size_t r = 0; r < model.rod_count; ++r)
     for (std::size_t k = 0; k < per_rod; ++k)
-      spheres.rod_centre[r * per_rod + k].radius = model.rod.radius[k];
+      spheres.rod_radius[r * per_rod + k] = model.rod.radius[k];
   spheres.body_of.resize(spheres.count);
   for (std::size_t i = 0; i < spheres.count; ++i)
     spheres.body_of[i] = std::int32_t(
@@ -52,27 +52,10 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
 }
 
 void update_spheres(const Model&, const State& state, Spheres& spheres) {
-  const std::size_t per_rod = spheres.per_rod;
-  // Local restrict views: the stores into the sphere records cannot alias the offsets, so the
-  // compiler keeps them in registers across the rods.
-  const double* __restrict offset = spheres.rod_signed_offset.data();
-  const double* __restrict reach = spheres.rod_offset.data();
-  SphereCentre* __restrict centre = spheres.rod_centre.data();
-  double* __restrict swing = spheres.rod_swing.data();
-  for (std::size_t r = 0; r < state.rods.size(); ++r) {
-    const Vec3& c = state.rods.position[r];
-    const Vec3& a = state.rods.axis[r];
-    const Vec3& w = state.rods.angular_velocity[r];
-    const double spin = w.norm();
-    const double cx = c.x(), cy = c.y(), cz = c.z(), ax = a.x(), ay = a.y(), az = a.z();
-    for (std::size_t k = 0; k < per_rod; ++k, ++centre, ++swing) {
-      const double s = offset[k];
-      centre->x = cx + s * ax;
-      centre->y = cy + s * ay;
-      centre->z = cz + s * az;
-      *swing = spin * reach[k];
-    }
-  }
+  for (std::size_t r = 0; r < state.rods.size(); ++r)
+    spheres.rod_spin[r] = state.rods.angular_velocity[r].norm();
+  spheres.rod_position = state.rods.position.data();
+  spheres.rod_axis = state.rods.axis.data();
   spheres.bead_position = state.beads.position.data();
   spheres.bead_velocity = state.beads.velocity.data();
   spheres.rod_velocity = state.rods.velocity.data();

@@ -1,8 +1,9 @@
 #pragma once
 // The constituent spheres of every body, as the broad and narrow phases see them: rods' spheres
 // first (rod r owns spheres r*K .. r*K+K-1, K spheres per rod), then one sphere per bead.
-// Rods' sphere centres are rebuilt from the rod poses at each step into 32-byte records (centre
-// and radius share a cache line); a bead's sphere is the bead itself, read from the State.
+// A rod's sphere centre is evaluated from the rod's pose when a test needs it (c + s_k a: the
+// tests touch a few of the rods' spheres per step, so no step writes all of them); a bead's
+// sphere is the bead itself, read from the State.
 // Positions are unwrapped (periodic images are handled by the neighbour list's shifts), so a
 // sphere's coordinates are continuous in time.
 //
@@ -30,10 +31,6 @@
 
 namespace rodbead {
 
-struct alignas(32) SphereCentre {
-  double x, y, z, radius;
-};
-
 // A sphere's centre now (mm), as the tests read it: c[0], c[1], c[2].
 struct Centre {
   double c[3];
@@ -41,12 +38,14 @@ struct Centre {
 };
 
 struct Spheres {
-  std::size_t rod_spheres = 0;           // Nr * K
-  std::size_t per_rod = 0;               // K
-  std::size_t count = 0;                 // Nr * K + Nb
-  std::size_t rod_count = 0;             // Nr
-  std::vector<SphereCentre> rod_centre;  // rods' spheres (mm, unwrapped)
-  std::vector<double> rod_swing;         // |omega| |s_k| of each rod sphere (mm/s)
+  std::size_t rod_spheres = 0;        // Nr * K
+  std::size_t per_rod = 0;            // K
+  std::size_t count = 0;              // Nr * K + Nb
+  std::size_t rod_count = 0;          // Nr
+  const Vec3* rod_position = nullptr; // the State's rod poses (set by update_spheres)
+  const Vec3* rod_axis = nullptr;
+  std::vector<double> rod_spin;          // |omega| of each rod this step (rad/s)
+  std::vector<double> rod_radius;        // radius of each rod sphere (mm)
   std::vector<double> rod_offset;        // |s_k| of each of the K spheres (mm)
   std::vector<double> rod_signed_offset; // s_k of each of the K spheres (mm)
   // The spheres k of a rod that can be its lowest or highest (the ends of each run of equal
@@ -71,19 +70,25 @@ struct Spheres {
   std::int32_t body(std::size_t i) const { return body_of[i]; }
   // Seconds bead b has flown since its anchor.
   double flight_time(std::size_t b) const { return double(now - bead_anchor[b]) * dt; }
+  // Index k within its rod of rod sphere i.
+  std::size_t in_rod(std::size_t i) const { return i - std::size_t(body_of[i]) * per_rod; }
+  // Centre of sphere k of rod `rod` now.
+  Centre rod_sphere_centre(std::size_t rod, std::size_t k) const {
+    const Vec3 &c = rod_position[rod], &a = rod_axis[rod];
+    const double s = rod_signed_offset[k];
+    return {{c.x() + s * a.x(), c.y() + s * a.y(), c.z() + s * a.z()}};
+  }
   // Centre of sphere i now.
   Centre centre(std::size_t i) const {
     if (is_rod_sphere(i))
-      return {{rod_centre[i].x, rod_centre[i].y, rod_centre[i].z}};
+      return rod_sphere_centre(std::size_t(body_of[i]), in_rod(i));
     const std::size_t b = i - rod_spheres;
     const double tau = flight_time(b);
     const Vec3 &x = bead_position[b], &v = bead_velocity[b];
     return {{x.x() + v.x() * tau, x.y() + v.y() * tau,
              x.z() + v.z() * tau - 0.5 * gravity * tau * tau}};
   }
-  double radius(std::size_t i) const {
-    return is_rod_sphere(i) ? rod_centre[i].radius : bead_radius;
-  }
+  double radius(std::size_t i) const { return is_rod_sphere(i) ? rod_radius[i] : bead_radius; }
   // Velocity of the sphere's body now and the sphere's swing (zero for a bead).
   Vec3 body_velocity(std::size_t i) const {
     if (is_rod_sphere(i))
@@ -92,7 +97,9 @@ struct Spheres {
     const Vec3& v = bead_velocity[b];
     return Vec3(v.x(), v.y(), v.z() - gravity * flight_time(b));
   }
-  double swing(std::size_t i) const { return is_rod_sphere(i) ? rod_swing[i] : 0.0; }
+  double swing(std::size_t i) const {
+    return is_rod_sphere(i) ? rod_spin[std::size_t(body_of[i])] * rod_offset[in_rod(i)] : 0.0;
+  }
   // Vertical velocity of bead sphere i (mm/s).
   double bead_vertical_velocity(std::size_t i) const {
     const std::size_t b = i - rod_spheres;
@@ -102,8 +109,8 @@ struct Spheres {
 
 // Sizes the arrays once (radii and owners never change); every bead is anchored at step `start`.
 void init_spheres(const Model& model, Spheres& spheres, std::int64_t start);
-// Recomputes the rods' sphere centres and swings from the bodies and points the bead views at
-// the State's arrays (no allocation, no per-bead work).
+// Points the views at the State's arrays and takes each rod's |omega| (no allocation, no per-bead
+// or per-sphere work).
 void update_spheres(const Model& model, const State& state, Spheres& spheres);
 // Brings bead b's stored position and velocity in `state` to step spheres.now and anchors it
 // there (counted in state.work.bead_flights); the same for every bead.
