@@ -242,7 +242,7 @@ const std::vector<Key>& schema() {
        false,
        {},
        "mm/s",
-       "impacts slower than this are perfectly inelastic (default: 2 (1+Gamma) g dt)"},
+       "impacts slower than this are perfectly inelastic (default: 2 (1+Gamma) g max(dt, 5 us))"},
       {"/solver/neighbour_skin", Kind::number, 0.2, 0, 10, true, {}, "mm", "Verlet-list skin"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
@@ -482,11 +482,16 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   m.velocity_tolerance = num(scene, "/solver/velocity_tolerance");
   m.neighbour_skin = num(scene, "/solver/neighbour_skin");
   // A resting contact builds up at most (g + peak plate acceleration) dt of approach speed per
-  // step; twice that separates resting contact from real impacts (tens of mm/s).
+  // step; twice that separates resting contact from real impacts (tens of mm/s). Below
+  // kThresholdStep the threshold stays that of kThresholdStep: it is part of the model (which
+  // impacts restitute and which give the rods their noise kicks, docs/scene.md), and a threshold
+  // shrinking with dt changed the model with the step (docs/ACCURACY.md).
+  constexpr double kThresholdStep = 5e-6; // s: the default time step
   const json& solver = scene.at("solver");
-  m.restitution_threshold = solver.contains("restitution_threshold")
-                                ? solver.at("restitution_threshold").get<double>()
-                                : 2 * (m.gravity + m.amplitude * m.omega() * m.omega()) * m.dt;
+  m.restitution_threshold =
+      solver.contains("restitution_threshold")
+          ? solver.at("restitution_threshold").get<double>()
+          : 2 * (m.gravity + m.amplitude * m.omega() * m.omega()) * std::max(m.dt, kThresholdStep);
 }
 
 } // namespace

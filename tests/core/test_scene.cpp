@@ -349,6 +349,21 @@ TEST(SceneDefaults, ArePapersValues) {
   EXPECT_EQ(m.scene.at("noise").at("mode"), "set");
 }
 
+TEST(SceneDefaults, RestitutionThresholdIsAModelSpeedBelowTheDefaultStep) {
+  // 2 (g + a0 w^2) max(dt, 5 us): a physical speed of the model (which impacts restitute and give
+  // the rods' noise kicks) that does not shrink with the time step, and grows with it above 5 us
+  // so that a resting contact's per-step approach stays below it.
+  const double w = 2 * std::numbers::pi * 200, resting = 9810 + 0.04 * w * w; // mm/s^2
+  for (double dt : {6.25e-7, 1.25e-6, 2.5e-6, 5e-6})
+    EXPECT_NEAR(build_model(json{{"time", {{"dt", dt}}}}, "dt").restitution_threshold,
+                2 * resting * 5e-6, 1e-9)
+        << "dt " << dt;
+  for (double dt : {1e-5, 2e-5})
+    EXPECT_NEAR(build_model(json{{"time", {{"dt", dt}}}}, "dt").restitution_threshold,
+                2 * resting * dt, 1e-9)
+        << "dt " << dt;
+}
+
 TEST(SceneDefaults, AreaFractionsToCounts) {
   // The paper's flock state: L = 14, Phi_r = 0.11, Phi_b = 0.60 -> about 106 rods, 4738 beads.
   const Model m = build_model(json::object(), "defaults");
