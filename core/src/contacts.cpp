@@ -236,7 +236,11 @@ std::uint64_t test_riders(const Model& m, const Spheres& s, NeighbourList& list,
                           const WallBounds& w, std::int64_t now, const std::vector<char>& paired,
                           std::vector<RestingContact>& resting) {
   std::size_t kept = 0;
-  for (const std::int32_t i : list.riders) {
+  const std::size_t count = list.riders.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k + TimingWheel::kAhead < count)
+      s.prefetch(std::size_t(list.riders[k + TimingWheel::kAhead]));
+    const std::int32_t i = list.riders[k];
     const std::int32_t body = s.body(std::size_t(i));
     const PlateGaps gaps = plate_gaps(m, w, s.centre(std::size_t(i))[2], s.bead_radius);
     const std::int8_t side = list.riding[std::size_t(body)];
@@ -332,7 +336,11 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   lone_plate.clear();
   resting.clear();
   counts.pair_checks += list.pair_schedule.for_due(
-      now, [&](std::int32_t p) { return test_pair(m, s, list, p, now, contacts); });
+      now, [&](std::int32_t p) { return test_pair(m, s, list, p, now, contacts); },
+      [&](std::int32_t p) {
+        __builtin_prefetch(&list.pairs[std::size_t(p)]);
+        __builtin_prefetch(&list.pair_test[std::size_t(p)]);
+      });
   std::vector<char>& paired = scratch.in_pair_contact;
   paired.resize(m.rod_count + m.bead_count, 0);
   for (const Contact& c : contacts)
@@ -343,10 +351,13 @@ void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double
   test_rod_plates(m, s, w, contacts);
   const std::uint64_t ridden = test_riders(m, s, list, w, now, paired, resting);
   std::uint64_t bead_tests = ridden;
-  const std::uint64_t wall_tests = list.wall_schedule.for_due(now, [&](std::int32_t i) {
-    bead_tests += !s.is_rod_sphere(std::size_t(i));
-    return test_walls(m, s, std::size_t(i), w, contacts, &lone_plate, &paired);
-  });
+  const std::uint64_t wall_tests = list.wall_schedule.for_due(
+      now,
+      [&](std::int32_t i) {
+        bead_tests += !s.is_rod_sphere(std::size_t(i));
+        return test_walls(m, s, std::size_t(i), w, contacts, &lone_plate, &paired);
+      },
+      [&](std::int32_t i) { s.prefetch(std::size_t(i)); });
   for (std::size_t i = 0; i < pairs; ++i)
     paired[contacts[i].body_a] = paired[contacts[i].body_b] = 0;
   // A plate penetrated deeper than the rods' tilt bound allows: the drift bound may not hold,

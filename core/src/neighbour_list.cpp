@@ -69,17 +69,18 @@ void bin_spheres(const Spheres& s, const Grid& g, NeighbourList& list) {
   std::swap(list.binned, list.binned_scratch);
 }
 
-// The pairs of the spheres of `cell` with those of `other`, whose wrapped positions are moved
-// by (wrap_x, wrap_y) box sides to lie next to `cell` (those after each sphere when `other` is
-// `cell`). A pair is kept as (lower index, higher index), with the periodic shift, a whole
-// number of box sides, to add to the higher's unwrapped centre.
-void add_cell_pairs(NeighbourList& list, int cell, int other, int wrap_x, int wrap_y) {
+// The pairs of the spheres of `cell` with the binned spheres [first, last) (cells that are
+// contiguous in cell order), whose wrapped positions are moved by (wrap_x, wrap_y) box sides to
+// lie next to `cell`; with `self`, the range starts at `cell` itself and each sphere is paired
+// with those after it. A pair is kept as (lower index, higher index), with the periodic shift, a
+// whole number of box sides, to add to the higher's unwrapped centre.
+void add_cell_pairs(NeighbourList& list, int cell, int first, int last, int wrap_x, int wrap_y,
+                    bool self) {
   const std::vector<NeighbourList::BinnedSphere>& binned = list.binned;
   const double box = list.box;
   for (int ka = list.cell_start[cell]; ka < list.cell_start[cell + 1]; ++ka) {
     const NeighbourList::BinnedSphere& a = binned[std::size_t(ka)];
-    for (int kb = other == cell ? ka + 1 : list.cell_start[other]; kb < list.cell_start[other + 1];
-         ++kb) {
+    for (int kb = self ? ka + 1 : first; kb < last; ++kb) {
       const NeighbourList::BinnedSphere& b = binned[std::size_t(kb)];
       if (a.body == b.body)
         continue;
@@ -99,13 +100,24 @@ void add_cell_pairs(NeighbourList& list, int cell, int other, int wrap_x, int wr
 }
 
 // Each cell against itself and half of its neighbours (the other half finds it), so every pair
-// of cells is visited once (with at least 3 cells per side when periodic).
+// of cells is visited once (with at least 3 cells per side when periodic). Away from the grid's
+// left and right edges, the cell and its right neighbour are one range of the binned spheres, and
+// the three cells above are another (cells are in row-major order), so the search runs two loops
+// per sphere instead of five; the pairs, sorted afterwards, are the same.
 void collect_pairs(const Grid& g, NeighbourList& list) {
   static constexpr int kHalfStencil[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
   const int n = g.cells_per_side;
   list.pairs.clear();
   for (int cy = 0; cy < n; ++cy)
-    for (int cx = 0; cx < n; ++cx)
+    for (int cx = 0; cx < n; ++cx) {
+      const int cell = cy * n + cx;
+      if (cx >= 1 && cx + 1 < n && (cy + 1 < n || list.periodic)) {
+        const int above = (cy + 1 < n ? cy + 1 : 0) * n + cx;
+        add_cell_pairs(list, cell, 0, list.cell_start[cell + 2], 0, 0, true);
+        add_cell_pairs(list, cell, list.cell_start[above - 1], list.cell_start[above + 2], 0,
+                       cy + 1 < n ? 0 : 1, false);
+        continue;
+      }
       for (const auto& offset : kHalfStencil) {
         int x = cx + offset[0], y = cy + offset[1], wrap_x = 0, wrap_y = 0;
         if (list.periodic) {
@@ -116,8 +128,11 @@ void collect_pairs(const Grid& g, NeighbourList& list) {
         } else if (x < 0 || x >= n || y >= n) {
           continue;
         }
-        add_cell_pairs(list, cy * n + cx, y * n + x, wrap_x, wrap_y);
+        const int other = y * n + x;
+        add_cell_pairs(list, cell, list.cell_start[other], list.cell_start[other + 1], wrap_x,
+                       wrap_y, other == cell);
       }
+    }
 }
 
 // The pairs in the order of (first sphere, second sphere): a counting sort by the first, then
@@ -319,8 +334,14 @@ void touch_body(const State& state, const Spheres& s, NeighbourList& list, int b
     first = s.rod_spheres + std::size_t(body) - state.rods.size();
     last = first + 1;
   }
+  const int end = list.pair_start[last];
   for (std::size_t i = first; i < last; ++i) {
     for (int k = list.pair_start[i]; k < list.pair_start[i + 1]; ++k) {
+      if (k + int(TimingWheel::kAhead) < end) { // the pairs are scattered: load ahead
+        const std::int32_t ahead = list.pair_index[std::size_t(k) + TimingWheel::kAhead];
+        __builtin_prefetch(&list.pair_test[std::size_t(ahead)]);
+        list.pair_schedule.prefetch(ahead);
+      }
       const std::int32_t p = list.pair_index[k];
       NeighbourList::PairTest& last = list.pair_test[p];
       const double gap = last.gap - double(now - last.step) * last.closing - jump * kBoundMargin;

@@ -18,6 +18,7 @@ public:
   static constexpr std::int64_t kSlots = 256;          // a power of two
   static constexpr std::int64_t kHorizon = kSlots - 1; // longest wait, in steps
   static constexpr std::int64_t kFine = 16, kCoarse = 8;
+  static constexpr std::size_t kAhead = 8; // entries prefetched ahead in for_due
 
   // Every one of `items` from `first` on due at step `now`, those before it off the wheel.
   void reset(std::size_t items, std::int64_t now, std::size_t first = 0) {
@@ -32,6 +33,8 @@ public:
     for (std::size_t i = 0; i < items; ++i)
       file(std::int32_t(i), std::clamp(due(i), now, now + kHorizon));
   }
+  // Starts loading the due step of `item`.
+  void prefetch(std::int32_t item) const { __builtin_prefetch(&due_step_[std::size_t(item)]); }
   // The step at which `item` is due.
   std::int64_t due_step(std::int32_t item) const { return due_step_[std::size_t(item)]; }
   // Takes `item` off the wheel (its entries become stale) until it is brought forward again.
@@ -47,10 +50,20 @@ public:
   }
   // Calls wait(item) for every item due at `now`; wait returns the steps until the item's next
   // test (clamped to [1, kHorizon]). Returns the number of items handled.
-  template <class F> std::uint64_t for_due(std::int64_t now, F wait) {
+  // `prefetch(item)` is called for the item kAhead entries further on, to start loading what
+  // wait(item) will read: the items are scattered in memory, and their loads' latency is much of
+  // the cost of a test. (Prefetching also what an item's record points to, half as far ahead,
+  // was measured slower: it loads the record early instead.)
+  template <class F, class P> std::uint64_t for_due(std::int64_t now, F wait, P prefetch) {
     std::swap(scratch_, slots_[std::size_t(now & (kSlots - 1))]);
     std::uint64_t handled = 0;
-    for (const std::int32_t item : scratch_) {
+    const std::size_t count = scratch_.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      if (k + kAhead < count) {
+        __builtin_prefetch(&due_step_[std::size_t(scratch_[k + kAhead])]);
+        prefetch(scratch_[k + kAhead]);
+      }
+      const std::int32_t item = scratch_[k];
       if (due_step_[std::size_t(item)] != now)
         continue; // a stale entry: the item was brought forward or already handled
       ++handled;

@@ -88,6 +88,15 @@ struct Spheres {
     return {{x.x() + v.x() * tau, x.y() + v.y() * tau,
              x.z() + v.z() * tau - 0.5 * gravity * tau * tau}};
   }
+  // Starts loading what centre(i) and body_velocity(i) read.
+  void prefetch(std::size_t i) const {
+    if (is_rod_sphere(i))
+      return;
+    const std::size_t b = i - rod_spheres;
+    __builtin_prefetch(&bead_anchor[b]);
+    __builtin_prefetch(&bead_position[b]);
+    __builtin_prefetch(&bead_velocity[b]);
+  }
   double radius(std::size_t i) const { return is_rod_sphere(i) ? rod_radius[i] : bead_radius; }
   // Velocity of the sphere's body now and the sphere's swing (zero for a bead).
   Vec3 body_velocity(std::size_t i) const {
