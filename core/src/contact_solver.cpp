@@ -183,48 +183,6 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, b
   return step * k_dp.norm();
 }
 
-// Gauss-Seidel for a contact alone in its island, in contact coordinates: in the basis
-// B = (n, t1, t2) an impulse change dP changes the contact's relative velocity by W dP, with
-// W = B^T K B, so solve_contact's updates can run on the contact velocity and the impulse alone,
-// and the bodies take the phase's impulse once at the end. The updates, the line search and the
-// stopping rule are solve_contact's. Returns the sweeps used, at most `cap`. (The fallback of
-// solve_lone_contact below.)
-int sweep_lone_contact(const Model& m, SolverWorkspace& ws, ContactConstraint& c, const Mat3& basis,
-                       const Mat3& w, double wall_v, bool restitution, int cap) {
-  Vec3 u = basis.transpose() * relative_velocity(ws, c, wall_v);
-  double& pn = restitution ? c.pn_restitution : c.pn_compression;
-  const double target = restitution ? c.restitution_target : 0.0;
-  Vec3 phase_impulse = Vec3::Zero(); // in contact coordinates
-  int sweep = 1;
-  for (; sweep <= cap; ++sweep) {
-    const double dpn = std::max(pn - (u.x() - target) / c.normal_mass_inv, 0.0) - pn;
-    Eigen::Vector2d dpt = Eigen::Vector2d::Zero();
-    if (c.mu > 0) {
-      const Eigen::Vector2d ut(u.y() + dpn * w(1, 0), u.z() + dpn * w(2, 0));
-      const double radius = c.mu * (c.pn_compression + c.pn_restitution + dpn);
-      Eigen::Vector2d pt = c.pt - c.tangent_mass * ut;
-      if (pt.norm() > radius)
-        pt *= radius / pt.norm();
-      dpt = pt - c.pt;
-    }
-    const Vec3 dp(dpn, dpt.x(), dpt.y());
-    const Vec3 w_dp = w * dp;
-    double step = 1;
-    if (!restitution) {
-      const double slope = dp.dot(u), curvature = dp.dot(w_dp);
-      step = slope >= 0 ? 0.0 : curvature > 0 ? std::min(1.0, -slope / curvature) : 1.0;
-    }
-    pn += step * dpn;
-    c.pt += step * dpt;
-    u += step * w_dp;
-    phase_impulse += step * dp;
-    if (step * w_dp.norm() <= m.velocity_tolerance)
-      break;
-  }
-  apply_impulse(ws, c, basis * phase_impulse);
-  return std::min(sweep, cap);
-}
-
 // Coulomb's law for one contact, exactly. In contact coordinates, with b = u0 - W P0 (u0 the
 // contact velocity at the start of the phase, P0 the impulse before it), the total impulse P at
 // the phase's end leaves the contact velocity u = b + W P with u_n = target, and either sticks
@@ -294,12 +252,12 @@ bool coulomb_impulse(const Mat3& w, const Vec3& b, double mu, double target, Vec
   return false;
 }
 
-// A contact alone in its island (most often a rod's sphere on a plate) is solved exactly: each
-// phase's impulse is Coulomb's law's (coulomb_impulse), the phase's normal target reached
-// exactly. Where that has no solution, or would need the normal impulse to shrink, the phase
-// falls back to Gauss-Seidel (counted in `fallbacks`). Returns the sweeps used.
-int solve_lone_contact(const Model& m, SolverWorkspace& ws, ContactConstraint& c, double wall_v,
-                       bool restitution) {
+// A contact alone in its island (most often a rod's sphere on a plate) is solved exactly: the
+// phase's impulse is Coulomb's law's (coulomb_impulse), its normal target met exactly. Returns
+// false, changing nothing, where that has no solution or would need the normal impulse to shrink
+// (then the phase is left to Gauss-Seidel and counted in `lone_fallbacks`).
+bool solve_lone_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v,
+                        bool restitution) {
   Mat3 basis;
   basis << c.n, c.t1, c.t2;
   const Mat3 w = basis.transpose() * c.k * basis;
@@ -307,25 +265,25 @@ int solve_lone_contact(const Model& m, SolverWorkspace& ws, ContactConstraint& c
   const Vec3 p0(c.pn_compression, c.pt.x(), c.pt.y());
   const double target = restitution ? c.restitution_target : 0.0;
   if (!restitution && u0.x() >= 0)
-    return 1; // not approaching: no impulse (as Gauss-Seidel's first update finds)
+    return true; // not approaching: no impulse (as Gauss-Seidel's first update finds)
   Vec3 p;
   if (!coulomb_impulse(w, u0 - w * p0, c.mu, target, p) || !(p.x() >= p0.x())) {
     ++ws.lone_fallbacks;
-    return sweep_lone_contact(m, ws, c, basis, w, wall_v, restitution, m.max_sweeps);
+    return false;
   }
   (restitution ? c.pn_restitution : c.pn_compression) = p.x() - p0.x();
   c.pt = Eigen::Vector2d(p.y(), p.z());
   apply_impulse(ws, c, basis * (p - p0));
-  return 1;
+  return true;
 }
 
 // Sweeps one island's constraints (indices [begin, end) of ws.island_order) until no update
 // changes a contact velocity by more than the tolerance, or the cap; returns the sweeps used.
 int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::size_t end,
                  double wall_v, bool restitution) {
-  if (end - begin == 1) {
-    return solve_lone_contact(m, ws, ws.constraints[ws.island_order[begin]], wall_v, restitution);
-  }
+  if (end - begin == 1 &&
+      solve_lone_contact(ws, ws.constraints[ws.island_order[begin]], wall_v, restitution))
+    return 1;
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
     // Symmetric Gauss-Seidel: alternate the direction of the sweep, so that the order in which
