@@ -46,11 +46,21 @@ ef = real(system("awk 'NR==1 || $1 < m {m = $1; e = $3} END {print e}' ".dir."/p
 # difference (s.e. over the seeds), mean CPU s per simulated s.
 set key bottom left Left reverse
 flock_seed_means = "< cat ".dir."/flock_dt.jsonl ".dir."/flock_dt_seeds.jsonl | jq -s -r 'group_by(.dt) | map(map(.rod_along) as $x | ($x|length) as $n | ($x|add/$n) as $m | [.[0].dt, $m, ((($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt), (map(.cpu_per_sim_s)|add/length)]) | min_by(.[0]) as $r | .[] | [.[0], .[1] - $r[1], ((.[2]*.[2] + $r[2]*$r[2])|sqrt), .[3]] | @tsv'"
+# The independent starts of flock_dt_starts (plot_flock_starts.dat from tables.sh: dt, mean, s.e.,
+# ..., CPU s per simulated s in column 8, realisations in column 9), against their own 1.25 us mean
+# (the set may include 0.625 us, flock_dt_starts_fine).
+fs = dir.'/plot_flock_starts.dat'
+starts = ""
+if (system("[ -s ".fs." ] && echo 1 || echo 0") eq "1") {
+  vs = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $2}' ".fs))
+  es = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $3}' ".fs))
+  starts = ", fs u 8:($2 - vs):(sqrt($3**2 + es**2)) w yerrorbars pt 9 ps 1.5 lc rgb 'dark-blue' t 'independent starts, 16-40 per dt (60c4ffc), +-1 s.e.'"
+}
 plot dir.'/plot_flock_dt.dat' u 6:($2 - vf):(sqrt($3**2 + ef**2)) w yerrorbars pt 7 t "seed 1: 0.5 s after 0.3 s, +-1 s.e. (blocks)", \
      ''                       u 6:($2 - vf):(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \
-     flock_seed_means u 4:2:3 w yerrorbars pt 5 lc rgb "dark-red" t "mean of seeds 1-5, +-1 s.e. over seeds", \
+     flock_seed_means u 4:2:3 w yerrorbars pt 5 lc rgb "dark-red" t "mean of seeds 1-5 (one start), +-1 s.e. over seeds", \
      ''               u 4:2:(sprintf("%g", $1*1e6)) w labels offset 0,-1.2 tc rgb "dark-red" notitle, \
-     0 w l lc rgb "gray" notitle
+     0 w l lc rgb "gray" notitle @starts
 unset multiplot
 set key noreverse Right
 

@@ -15,6 +15,11 @@
 //       the flock scene (L = 14, Phi_r = 0.11, Phi_b = 0.60): the state after T0 s with the
 //       default solver is the common start of every setting; then T s with the given settings:
 //       mean |v_xy| of beads and rods, rod speed along the axis, diagnostics.
+//   accuracy_study flock --independent --seeds A:B --seconds T --transient T0 [--set k=v]...
+//       independent realisations: per seed S, the whole run (random start, T0 s of transient,
+//       T s measured) under the scene seed S (initial condition and plate noise) and the given
+//       settings; one line per seed, then (for two or more seeds) a summary line with the mean and
+//       the standard error over the seeds.
 //   accuracy_study tau --eps E --seeds A:B --seconds T [--dt DT] [--sample S] [--transient T0]
 //       single-rod heading: C(t) = <cos(theta(t0 + t) - theta(t0))> over origins and starts, fitted
 //       by exp(-t / tau) (ln C through the origin, t up to where C falls to 0.3 or the window),
@@ -31,6 +36,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -52,6 +58,7 @@ struct Args {
   double dt = 5e-6, seconds = 1, transient = 0, kick = 10, sample = 1e-3, eps = 0.015;
   double max_lag = 0; // tau: cap on the fitted lags (s); 0 = a quarter of the run
   std::uint64_t seed_first = 1, seed_last = 8;
+  bool independent = false; // flock: a fresh start and transient per seed
   std::vector<std::string> sets;
   std::vector<std::string> variants; // flock: comma-separated key=value lists, one run each
 };
@@ -63,6 +70,10 @@ Args parse(int argc, char** argv) {
   a.command = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
+    if (k == "--independent") {
+      a.independent = true;
+      continue;
+    }
     if (i + 1 >= argc)
       throw std::runtime_error("missing value after " + k);
     const std::string v = argv[++i];
@@ -426,7 +437,122 @@ json run_bed(const Args& a) {
 
 // ----------------------------------------------------------------------------------- flock
 
+// T s of the flock from the simulator's present state: mean |v_xy| of beads and rods, rod speed
+// along the axis, diagnostics.
+json measure_flock(const Args& a, Simulator& sim, const Model& m,
+                   const std::vector<std::string>& sets) {
+  const std::int64_t total = steps_for(a.seconds, a.dt);
+  const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
+  std::vector<double> beads, rods, along;
+  std::uint64_t unresolved = 0, steps = 0, clamps = 0, contacts = 0;
+  double overlap = 0;
+  const std::uint64_t sweeps0 = sim.state().work.solver_sweeps;
+  const StageTimes times0 = sim.times();
+  int max_sweeps = 0;
+  Clock clock;
+  for (std::int64_t i = 0; i < total; ++i) {
+    clock.start();
+    sim.step();
+    clock.stop();
+    if ((i + 1) % every)
+      continue;
+    const State& s = sim.state();
+    beads.push_back(mean_horizontal_speed(s.beads.velocity));
+    rods.push_back(mean_horizontal_speed(s.rods.velocity));
+    double u = 0;
+    for (std::size_t r = 0; r < s.rods.size(); ++r)
+      u += along_axis_speed(s, r) / double(s.rods.size());
+    along.push_back(u);
+    const Diagnostics& d = sim.state().diagnostics;
+    unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
+    contacts += d.contact_steps;
+    overlap = std::max(overlap, d.max_overlap_over_diameter);
+    max_sweeps = std::max(max_sweeps, d.max_solver_sweeps);
+    sim.reset_diagnostics();
+  }
+  sim.check_health();
+  const double simulated = double(total) * a.dt;
+  const StageTimes& t1 = sim.times();
+  const double stage_total = t1.total() - times0.total();
+  const json stages = {{"free_flight", (t1.free_flight - times0.free_flight) / stage_total},
+                       {"spheres", (t1.spheres - times0.spheres) / stage_total},
+                       {"neighbours", (t1.neighbours - times0.neighbours) / stage_total},
+                       {"narrow_phase", (t1.narrow_phase - times0.narrow_phase) / stage_total},
+                       {"solve", (t1.solve - times0.solve) / stage_total},
+                       {"noise", (t1.noise - times0.noise) / stage_total},
+                       {"projection", (t1.projection - times0.projection) / stage_total}};
+  return {{"dt", a.dt},
+          {"stage_fractions", stages},
+          {"sets", sets},
+          {"max_sweeps", m.max_sweeps},
+          {"velocity_tolerance", m.velocity_tolerance},
+          {"position_sweeps", m.position_sweeps},
+          {"transient", a.transient},
+          {"seconds", a.seconds},
+          {"rods", m.rod_count},
+          {"beads", m.bead_count},
+          {"bead_vxy", mean(beads)},
+          {"bead_vxy_error", block_error(beads)},
+          {"rod_vxy", mean(rods)},
+          {"rod_vxy_error", block_error(rods)},
+          {"rod_along", mean(along)},
+          {"rod_along_error", block_error(along)},
+          {"unresolved_per_step", double(unresolved) / double(steps)},
+          {"unresolved_per_contact", double(unresolved) / double(contacts)},
+          {"contacts_per_step", double(contacts) / double(steps)},
+          {"energy_clamps_per_step", double(clamps) / double(steps)},
+          {"mean_sweeps_per_step", double(sim.state().work.solver_sweeps - sweeps0) / double(total)},
+          {"max_sweeps_used", max_sweeps},
+          {"max_overlap_over_diameter", overlap},
+          {"cpu_per_sim_s", clock.cpu / simulated},
+          {"wall_per_sim_s", clock.wall / simulated}};
+}
+
+// --independent: per seed, the whole run (start, transient, measurement) under the scene seed.
+std::vector<json> run_flock_independent(const Args& a) {
+  if (!a.variants.empty())
+    throw std::runtime_error("flock --independent takes no --variant");
+  const json scene = base_scene(a.dt);
+  std::vector<json> out;
+  const char* keys[] = {"bead_vxy", "rod_vxy", "rod_along", "unresolved_per_step",
+                        "energy_clamps_per_step", "max_overlap_over_diameter", "cpu_per_sim_s"};
+  std::vector<std::vector<double>> values(std::size(keys));
+  for (std::uint64_t seed = a.seed_first; seed <= a.seed_last; ++seed) {
+    std::vector<std::string> sets = a.sets;
+    sets.push_back("seed=" + std::to_string(seed));
+    const Model m = make_model(scene, sets, "flock");
+    Simulator sim(m);
+    Clock warm;
+    warm.start();
+    for (std::int64_t i = 0, n = steps_for(a.transient, a.dt); i < n; ++i)
+      sim.step();
+    warm.stop();
+    sim.reset_diagnostics();
+    json line = measure_flock(a, sim, m, sets);
+    line["independent"] = true;
+    line["seed"] = seed;
+    line["transient_cpu_s"] = warm.cpu;
+    for (std::size_t k = 0; k < std::size(keys); ++k)
+      values[k].push_back(line.at(keys[k]).get<double>());
+    out.push_back(line);
+    std::fprintf(stderr, "flock seed %llu done\n", (unsigned long long)seed);
+  }
+  if (out.size() > 1) {
+    json summary = {{"dt", a.dt},        {"sets", a.sets},       {"independent", true},
+                    {"summary", true},   {"seeds", out.size()},  {"transient", a.transient},
+                    {"seconds", a.seconds}};
+    for (std::size_t k = 0; k < std::size(keys); ++k)
+      summary[std::string(keys[k])] = {{"mean", mean(values[k])},
+                                       {"se", standard_error(values[k])},
+                                       {"sd", sd(values[k])}};
+    out.push_back(summary);
+  }
+  return out;
+}
+
 std::vector<json> run_flock(const Args& a) {
+  if (a.independent)
+    return run_flock_independent(a);
   // Common start: the default-solver state after the transient (same for every setting).
   const json scene = base_scene(a.dt);
   Model warm_model = make_model(scene, {}, "flock");
@@ -452,72 +578,7 @@ std::vector<json> run_flock(const Args& a) {
   for (const auto& sets : variants) {
     const Model m = make_model(scene, sets, "flock");
     Simulator sim(m, start);
-    const std::int64_t total = steps_for(a.seconds, a.dt);
-    const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
-    std::vector<double> beads, rods, along;
-    std::uint64_t unresolved = 0, steps = 0, clamps = 0, contacts = 0;
-    double overlap = 0;
-    const std::uint64_t sweeps0 = sim.state().work.solver_sweeps;
-    const StageTimes times0 = sim.times();
-    int max_sweeps = 0;
-    Clock clock;
-    for (std::int64_t i = 0; i < total; ++i) {
-      clock.start();
-      sim.step();
-      clock.stop();
-      if ((i + 1) % every)
-        continue;
-      const State& s = sim.state();
-      beads.push_back(mean_horizontal_speed(s.beads.velocity));
-      rods.push_back(mean_horizontal_speed(s.rods.velocity));
-      double u = 0;
-      for (std::size_t r = 0; r < s.rods.size(); ++r)
-        u += along_axis_speed(s, r) / double(s.rods.size());
-      along.push_back(u);
-      const Diagnostics& d = sim.state().diagnostics;
-      unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
-      contacts += d.contact_steps;
-      overlap = std::max(overlap, d.max_overlap_over_diameter);
-      max_sweeps = std::max(max_sweeps, d.max_solver_sweeps);
-      sim.reset_diagnostics();
-    }
-    sim.check_health();
-    const double simulated = double(total) * a.dt;
-    const StageTimes& t1 = sim.times();
-    const double stage_total = t1.total() - times0.total();
-    const json stages = {{"free_flight", (t1.free_flight - times0.free_flight) / stage_total},
-                         {"spheres", (t1.spheres - times0.spheres) / stage_total},
-                         {"neighbours", (t1.neighbours - times0.neighbours) / stage_total},
-                         {"narrow_phase", (t1.narrow_phase - times0.narrow_phase) / stage_total},
-                         {"solve", (t1.solve - times0.solve) / stage_total},
-                         {"noise", (t1.noise - times0.noise) / stage_total},
-                         {"projection", (t1.projection - times0.projection) / stage_total}};
-    out.push_back(
-        {{"dt", a.dt},
-         {"stage_fractions", stages},
-         {"sets", sets},
-         {"max_sweeps", m.max_sweeps},
-         {"velocity_tolerance", m.velocity_tolerance},
-         {"position_sweeps", m.position_sweeps},
-         {"transient", a.transient},
-         {"seconds", a.seconds},
-         {"rods", m.rod_count},
-         {"beads", m.bead_count},
-         {"bead_vxy", mean(beads)},
-         {"bead_vxy_error", block_error(beads)},
-         {"rod_vxy", mean(rods)},
-         {"rod_vxy_error", block_error(rods)},
-         {"rod_along", mean(along)},
-         {"rod_along_error", block_error(along)},
-         {"unresolved_per_step", double(unresolved) / double(steps)},
-         {"unresolved_per_contact", double(unresolved) / double(contacts)},
-         {"contacts_per_step", double(contacts) / double(steps)},
-         {"energy_clamps_per_step", double(clamps) / double(steps)},
-         {"mean_sweeps_per_step", double(sim.state().work.solver_sweeps - sweeps0) / double(total)},
-         {"max_sweeps_used", max_sweeps},
-         {"max_overlap_over_diameter", overlap},
-         {"cpu_per_sim_s", clock.cpu / simulated},
-         {"wall_per_sim_s", clock.wall / simulated}});
+    out.push_back(measure_flock(a, sim, m, sets));
     std::fprintf(stderr, "flock variant done\n");
   }
   return out;

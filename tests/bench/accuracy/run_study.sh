@@ -5,8 +5,8 @@
 #
 #   tests/bench/accuracy/run_study.sh [BUILD_DIR] [SECTION ...]
 #
-# Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_solver
-# tau tau_dt (default: all).
+# Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
+# flock_dt_starts_fine flock_solver tau tau_dt (default: all but the two flock_dt_starts*, run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -59,6 +59,15 @@ for section in "${sections[@]}"; do
       # then 0.5 s with the noise seed 2-5 (tables.sh averages them with flock_dt's seed 1); ~4 min
       for seed in 2 3 4 5; do for dt in "${dts[@]}"; do
         run flock_dt_seeds flock --dt "$dt" --seconds 0.5 --transient 0.3 --set seed=$seed; done; done ;;
+    flock_dt_starts)  # fully independent realisations at 5, 2.5, 1.25 us: per seed its own random
+      # start, 0.3 s transient and 0.5 s measured under the scene seed (flock --independent);
+      # seed-major order so that drift of the machine's speed does not bias one dt.
+      # FLOCK_STARTS seeds (default 40: ~30 CPU s per seed for the three dt at 60c4ffc, ~20 min)
+      for ((seed = 1; seed <= ${FLOCK_STARTS:-40}; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6; do
+        run flock_dt_starts flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 --transient 0.3; done; done ;;
+    flock_dt_starts_fine)  # is 1.25 us converged? the same protocol at 0.625 us, seeds 1-16 (~7 min)
+      for ((seed = 1; seed <= ${FLOCK_STARTS_FINE:-16}; ++seed)); do
+        run flock_dt_starts_fine flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 0.5 --transient 0.3; done ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \

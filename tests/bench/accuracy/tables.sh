@@ -130,3 +130,53 @@ if [[ -s $d/tau.jsonl ]]; then
     | "Fit of tau from C(t): tau = \($a|exp|tostring|.[0:6]) s x (eps / (1/mm))^b with b = \($b*1000|round/1000) +- \($sb*1000|round/1000) (chi^2 = \($chi2*100|round/100) for \($p|length) points; error scaled by sqrt(chi^2/dof) when > 1)."
   ' "$d/tau.jsonl" | tee "$d/plot_tau_fit.txt"
 fi
+
+if [[ -s $d/flock_dt_starts.jsonl ]]; then
+  # Fully independent realisations (flock --independent): per seed its own random start, transient
+  # and measurement (flock_dt_starts: 5, 2.5, 1.25 us; flock_dt_starts_fine: 0.625 us, if run).
+  # Mean and s.e. over the seeds per dt; differences to 1.25 us with the s.e. of
+  # the difference of two independent means, sqrt(se^2 + se_ref^2), and a 95 % interval
+  # diff +- t * se with Student's t at Welch's degrees of freedom (Cornish-Fisher expansion).
+  starts=$(jq -s -c '
+    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
+      | {m: $m, se: (if $n > 1 then (($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt else 0 end), n: $n};
+    map(select(.summary|not)) | group_by(.dt) | map({dt: .[0].dt, n: length,
+      seeds: (map(.seed)|sort|"\(first)-\(last)"),
+      a: ms(.rod_along), r: ms(.rod_vxy), b: ms(.bead_vxy), u: ms(.unresolved_per_step),
+      o: ms(.max_overlap_over_diameter), omax: (map(.max_overlap_over_diameter)|max),
+      k: ms(.energy_clamps_per_step), c: ms(.cpu_per_sim_s), w: ms(.wall_per_sim_s),
+      loads: (map(.load|split(" ")[0]|tonumber)|"\(min) - \(max)")}) | sort_by(-.dt)' \
+    <(cat "$d/flock_dt_starts.jsonl" "$d/flock_dt_starts_fine.jsonl" 2>/dev/null))
+  echo
+  echo "### (iv b) Flock scene: independent starts"
+  echo
+  echo "Per dt, mean +- standard error over the independent realisations (each its own random start, 0.3 s transient, 0.5 s measured; seeds $(jq -r 'map("\(.seeds) at \(.dt*1e6) us")|join(", ")' <<< "$starts")):"
+  echo
+  echo "| dt (us) | realisations | rod speed along axis (mm/s) | rod <\|v_xy\|> (mm/s) | bead <\|v_xy\|> (mm/s) | unresolved per step | max overlap / d, mean (max) | energy clamps per step | CPU s per sim. s | wall s per sim. s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  jq -r "$SIG"'.[] | "| \(.dt*1e6) | \(.n) | \(.a.m*1000|round/1000) +- \(.a.se*1000|round/1000) | \(.r.m*1000|round/1000) +- \(.r.se*1000|round/1000) | \(.b.m*1000|round/1000) +- \(.b.se*1000|round/1000) | \(.u.m|sig2) +- \(.u.se|sig2) | \(.o.m|sig2) +- \(.o.se|sig2) (\(.omax|sig2)) | \(.k.m) +- \(.k.se) | \(.c.m*100|round/100) +- \(.c.se*100|round/100) | \(.w.m*100|round/100) |"' <<< "$starts"
+  echo
+  echo "Difference to 1.25 us (dt - ref), its standard error sqrt(se^2 + se_ref^2), in units of that s.e., relative to the 1.25 us mean, and the 95 % interval of the relative difference:"
+  echo
+  echo "| dt (us) | observable | difference | s.e. of difference | difference / s.e. | relative | 95 % interval, relative |"
+  echo "|---|---|---|---|---|---|---|"
+  jq -r "$SIG"'
+    def t975(df): 1.959964 as $z | $z + ($z*$z*$z + $z)/(4*df) + (5*pow($z;5) + 16*$z*$z*$z + 3*$z)/(96*df*df);
+    def fmt: if (.|fabs) >= 0.01 or . == 0 then (.*1000|round/1000|tostring) else sig2 end;
+    def num: if . < 0 then "-" + (-. | fmt) else fmt end;
+    (map(select((.dt - 1.25e-6)|fabs < 1e-12))[0]) as $r | .[] | select(.dt != $r.dt) as $x
+    | [["rod speed along axis (mm/s)", "a"], ["rod <|v_xy|> (mm/s)", "r"], ["bead <|v_xy|> (mm/s)", "b"],
+       ["unresolved per step", "u"], ["max overlap / d", "o"], ["energy clamps per step", "k"],
+       ["CPU s per sim. s", "c"]][]
+    | .[1] as $key | .[0] as $name | $x[$key] as $p | $r[$key] as $q
+    | ($p.m - $q.m) as $diff | (($p.se*$p.se + $q.se*$q.se)|sqrt) as $se
+    | (if $se > 0 then (($p.se*$p.se + $q.se*$q.se)*($p.se*$p.se + $q.se*$q.se)
+        / (pow($p.se;4)/($p.n-1) + pow($q.se;4)/($q.n-1))) else 1e9 end) as $df
+    | t975($df) as $t
+    | "| \($x.dt*1e6) | \($name|gsub("\\|"; "\\|")) | \($diff|num) | \($se|num) | \(if $se > 0 then ($diff/$se*10|round/10) else "-" end) | \(if $q.m != 0 then "\($diff/$q.m*1000|round/10) % +- \($se/$q.m*1000|round/10) %" else "-" end) | \(if $q.m != 0 and $se > 0 then "\(($diff - $t*$se)/$q.m*1000|round/10) to \(($diff + $t*$se)/$q.m*1000|round/10) %" else "-" end) |"' <<< "$starts"
+  echo
+  echo "Rod speed along the axis between successive time steps (independent sets): $(jq -r '[range(0; length-1) as $i | .[$i] as $p | .[$i+1] as $q
+    | (($p.a.se*$p.a.se + $q.a.se*$q.a.se)|sqrt) as $se
+    | "\($p.dt*1e6) - \($q.dt*1e6) us: \(($p.a.m-$q.a.m)*1000|round/1000) +- \($se*1000|round/1000) mm/s (\(($p.a.m-$q.a.m)/$se*10|round/10) s.e.)"] | join("; ")' <<< "$starts")."
+  jq -r '.[] | "\(.dt) \(.a.m) \(.a.se) \(.b.m) \(.b.se) \(.r.m) \(.r.se) \(.c.m) \(.n)"' <<< "$starts" > "$d/plot_flock_starts.dat"
+fi
