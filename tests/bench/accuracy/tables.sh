@@ -131,7 +131,11 @@ if [[ -s $d/tau.jsonl ]]; then
   ' "$d/tau.jsonl" | tee "$d/plot_tau_fit.txt"
 fi
 
-if [[ -s $d/flock_dt_starts.jsonl ]]; then
+# Tables of a set of fully independent realisations (flock --independent): per seed its own random
+# start, transient and measurement. Arguments: heading, file for the plot data ('' for none), file of
+# JSON lines.
+independent_starts_tables() {
+  local heading=$1 plot=$2 input=$3 starts
   # Fully independent realisations (flock --independent): per seed its own random start, transient
   # and measurement (flock_dt_starts: 5, 2.5, 1.25 us; flock_dt_starts_fine: 0.625 us, if run).
   # Mean and s.e. over the seeds per dt; differences to 1.25 us with the s.e. of
@@ -146,9 +150,9 @@ if [[ -s $d/flock_dt_starts.jsonl ]]; then
       o: ms(.max_overlap_over_diameter), omax: (map(.max_overlap_over_diameter)|max),
       k: ms(.energy_clamps_per_step), c: ms(.cpu_per_sim_s), w: ms(.wall_per_sim_s),
       loads: (map(.load|split(" ")[0]|tonumber)|"\(min) - \(max)")}) | sort_by(-.dt)' \
-    <(cat "$d/flock_dt_starts.jsonl" "$d/flock_dt_starts_fine.jsonl" 2>/dev/null))
+    "$input")
   echo
-  echo "### (iv b) Flock scene: independent starts"
+  echo "### $heading"
   echo
   echo "Per dt, mean +- standard error over the independent realisations (each its own random start, 0.3 s transient, 0.5 s measured; seeds $(jq -r 'map("\(.seeds) at \(.dt*1e6) us")|join(", ")' <<< "$starts")):"
   echo
@@ -178,5 +182,18 @@ if [[ -s $d/flock_dt_starts.jsonl ]]; then
   echo "Rod speed along the axis between successive time steps (independent sets): $(jq -r '[range(0; length-1) as $i | .[$i] as $p | .[$i+1] as $q
     | (($p.a.se*$p.a.se + $q.a.se*$q.a.se)|sqrt) as $se
     | "\($p.dt*1e6) - \($q.dt*1e6) us: \(($p.a.m-$q.a.m)*1000|round/1000) +- \($se*1000|round/1000) mm/s (\(($p.a.m-$q.a.m)/$se*10|round/10) s.e.)"] | join("; ")' <<< "$starts")."
-  jq -r '.[] | "\(.dt) \(.a.m) \(.a.se) \(.b.m) \(.b.se) \(.r.m) \(.r.se) \(.c.m) \(.n)"' <<< "$starts" > "$d/plot_flock_starts.dat"
+  [[ -z $plot ]] || jq -r '.[] | "\(.dt) \(.a.m) \(.a.se) \(.b.m) \(.b.se) \(.r.m) \(.r.se) \(.c.m) \(.n)"' <<< "$starts" > "$plot"
+}
+
+if [[ -s $d/flock_dt_starts.jsonl ]]; then
+  # (iv b): engine 60c4ffc, dt-proportional restitution threshold; flock_dt_starts: 5, 2.5, 1.25 us;
+  # flock_dt_starts_fine: 0.625 us, if run.
+  independent_starts_tables "(iv b) Flock scene: independent starts" "$d/plot_flock_starts.dat" \
+    <(cat "$d/flock_dt_starts.jsonl" "$d/flock_dt_starts_fine.jsonl" 2>/dev/null)
+fi
+if [[ -s $d/flock_dt_starts.jsonl && -s $d/flock_dt_starts_cdba27b.jsonl ]]; then
+  # (iv c): the threshold fixed at its 5 us value below 5 us (engine cdba27b); the 5 us rows of
+  # (iv b) have that threshold too and are reused.
+  independent_starts_tables "(iv c) Flock scene: independent starts, threshold fixed" "" \
+    <(jq -c 'select(.dt == 5e-6)' "$d/flock_dt_starts.jsonl"; cat "$d/flock_dt_starts_cdba27b.jsonl")
 fi
