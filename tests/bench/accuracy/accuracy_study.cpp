@@ -20,6 +20,15 @@
 //       T s measured) under the scene seed S (initial condition and plate noise) and the given
 //       settings; one line per seed, then (for two or more seeds) a summary line with the mean and
 //       the standard error over the seeds.
+//   accuracy_study kick --dt DT --seeds A:B --kick-type T --kick D [--kicks K] [--transient T0]
+//       the single rod of `rod` (18 mm box) knocked off its bouncing cycle: after T0 s, K times
+//       per seed, a kick of size D of type T (along: D mm/s off its speed along the axis; vz: D
+//       mm/s up; tilt: D rad/s about the horizontal perpendicular to the axis; roll: D rad/s about
+//       the axis; the angular kicks alternate in sign), then 30 plate periods recorded and 0.37 ms
+//       more (so that the next kick falls at another phase); per period after the kick the mean
+//       along-axis speed, the distance lost per kick against the speed over the 30 periods
+//       before the first kick, and the fraction of kicks after which the rod moves tail first
+//       (mean along-axis speed over periods 10-30 negative); means and standard errors over seeds.
 //   accuracy_study tau --eps E --seeds A:B --seconds T [--dt DT] [--sample S] [--transient T0]
 //       single-rod heading: C(t) = <cos(theta(t0 + t) - theta(t0))> over origins and starts, fitted
 //       by exp(-t / tau) (ln C through the origin, t up to where C falls to 0.3 or the window),
@@ -58,6 +67,8 @@ struct Args {
   double dt = 5e-6, seconds = 1, transient = 0, kick = 10, sample = 1e-3, eps = 0.015;
   double max_lag = 0; // tau: cap on the fitted lags (s); 0 = a quarter of the run
   std::uint64_t seed_first = 1, seed_last = 8;
+  std::string kick_type = "tilt"; // kick
+  int kicks = 30;                 // kick: per seed
   bool independent = false; // flock: a fresh start and transient per seed
   std::vector<std::string> sets;
   std::vector<std::string> variants; // flock: comma-separated key=value lists, one run each
@@ -65,7 +76,7 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   if (argc < 2)
-    throw std::runtime_error("usage: accuracy_study impacts|rod|bed|flock|tau [options]");
+    throw std::runtime_error("usage: accuracy_study impacts|rod|kick|bed|flock|tau [options]");
   Args a;
   a.command = argv[1];
   for (int i = 2; i < argc; ++i) {
@@ -87,6 +98,10 @@ Args parse(int argc, char** argv) {
       a.kick = std::stod(v);
     else if (k == "--sample")
       a.sample = std::stod(v);
+    else if (k == "--kick-type")
+      a.kick_type = v;
+    else if (k == "--kicks")
+      a.kicks = std::stoi(v);
     else if (k == "--eps")
       a.eps = std::stod(v);
     else if (k == "--max-lag")
@@ -358,6 +373,99 @@ json run_rods(const Args& a) {
           {"per_seed", per_seed},
           {"cpu_per_sim_s", cpu / simulated},
           {"wall_per_sim_s", wall / simulated}};
+}
+
+// ------------------------------------------------------------------------------------ kick
+
+// Knocks rod 0 off its cycle: `size` of `type` (see the header), `sign` for the angular kicks.
+void kick_rod(State& s, const std::string& type, double size, double sign) {
+  const Vec3 a = s.rods.axis[0];
+  const double h = std::hypot(a.x(), a.y());
+  const Vec3 along(a.x() / h, a.y() / h, 0), across(-a.y() / h, a.x() / h, 0);
+  if (type == "along")
+    s.rods.velocity[0] -= size * along;
+  else if (type == "vz")
+    s.rods.velocity[0].z() += size;
+  else if (type == "tilt")
+    s.rods.angular_velocity[0] += sign * size * across;
+  else if (type == "roll")
+    s.rods.angular_velocity[0] += sign * size * a;
+  else
+    throw std::runtime_error("unknown --kick-type " + type + " (along, vz, tilt, roll)");
+}
+
+// The mean along-axis speed over `periods` plate periods of `per` steps each, appended to `out`.
+void record_periods(Simulator& sim, int periods, std::int64_t per, std::vector<double>& out) {
+  for (int p = 0; p < periods; ++p) {
+    double u = 0;
+    for (std::int64_t j = 0; j < per; ++j) {
+      sim.step();
+      u += along_axis_speed(sim.state(), 0);
+    }
+    out.push_back(u / double(per));
+  }
+}
+
+json run_kick(const Args& a) {
+  constexpr int kPeriods = 30;
+  const double period = 1 / 200.0;
+  const std::int64_t per = steps_for(period, a.dt), offset = steps_for(0.37e-3, a.dt);
+  std::vector<double> curve(kPeriods, 0.0), lost, reference, reversed;
+  Clock clock;
+  for (std::uint64_t seed = a.seed_first; seed <= a.seed_last; ++seed) {
+    json scene = base_scene(a.dt);
+    scene["rods"] = {{"count", 1}};
+    scene["beads"] = {{"count", 0}};
+    scene["box"] = {{"L", 4}};
+    scene["seed"] = seed;
+    const Model m = make_model(scene, a.sets, "kicked rod");
+    if (std::abs(double(per) * a.dt - period) > 1e-3 * a.dt)
+      throw std::runtime_error("kick: the plate period must be a whole number of steps");
+    Simulator sim(m);
+    clock.start();
+    for (std::int64_t i = 0, n = steps_for(a.transient, a.dt); i < n; ++i)
+      sim.step();
+    std::vector<double> before;
+    record_periods(sim, kPeriods, per, before);
+    const double u0 = mean(before);
+    double seed_lost = 0, seed_reversed = 0;
+    for (int k = 0; k < a.kicks; ++k) {
+      kick_rod(sim.mutable_state(), a.kick_type, a.kick, k % 2 ? 1.0 : -1.0);
+      std::vector<double> after;
+      record_periods(sim, kPeriods, per, after);
+      for (std::int64_t i = 0; i < offset; ++i)
+        sim.step();
+      double late = 0;
+      for (int p = 0; p < kPeriods; ++p) {
+        curve[p] += after[p];
+        seed_lost += (u0 - after[p]) * period / a.kicks;
+        late += p >= 10 ? after[p] : 0.0;
+      }
+      seed_reversed += late < 0 ? 1.0 / a.kicks : 0.0;
+    }
+    clock.stop();
+    lost.push_back(seed_lost);
+    reversed.push_back(seed_reversed);
+    reference.push_back(u0);
+  }
+  const double kicks = double(lost.size()) * a.kicks;
+  for (double& u : curve)
+    u /= kicks;
+  return {{"dt", a.dt},
+          {"kick_type", a.kick_type},
+          {"kick", a.kick},
+          {"kicks_per_seed", a.kicks},
+          {"seeds", lost.size()},
+          {"transient", a.transient},
+          {"sets", a.sets},
+          {"speed_before", mean(reference)},
+          {"speed_before_error", standard_error(reference)},
+          {"lost_mm", mean(lost)},
+          {"lost_mm_error", standard_error(lost)},
+          {"reversed_fraction", mean(reversed)},
+          {"reversed_fraction_error", standard_error(reversed)},
+          {"speed_per_period_after", curve},
+          {"cpu_s", clock.cpu}};
 }
 
 // ------------------------------------------------------------------------------------- bed
@@ -728,6 +836,8 @@ int main(int argc, char** argv) {
       out = {run_bed(a)};
     else if (a.command == "flock")
       out = run_flock(a);
+    else if (a.command == "kick")
+      out = {run_kick(a)};
     else if (a.command == "tau")
       out = {run_tau(a)};
     else

@@ -6,7 +6,8 @@
 #   tests/bench/accuracy/run_study.sh [BUILD_DIR] [SECTION ...]
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
-# flock_dt_starts_fine flock_solver tau tau_dt (default: all but the two flock_dt_starts*, run by name).
+# flock_dt_starts_fine rods_starts kick flock_solver tau tau_dt (default: all but flock_dt_starts*,
+# rods_starts and kick, which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -68,6 +69,18 @@ for section in "${sections[@]}"; do
     flock_dt_starts_fine)  # is 1.25 us converged? the same protocol at 0.625 us, seeds 1-16 (~7 min)
       for ((seed = 1; seed <= ${FLOCK_STARTS_FINE:-16}; ++seed)); do
         run flock_dt_starts_fine flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 0.5 --transient 0.3; done ;;
+    rods_starts)  # the flock's rods without its beads (Phi_b = 0), independent starts: seeds 1-40
+      # at 5, 2.5, 1.25 us, seed-major, then seeds 1-20 at 0.625 us (~15 CPU min at 9e0f071)
+      for ((seed = 1; seed <= 40; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6; do
+        run rods_starts flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 --transient 0.3 \
+          --set beads.area_fraction=0; done; done
+      for ((seed = 1; seed <= 20; ++seed)); do
+        run rods_starts flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 0.5 --transient 0.3 \
+          --set beads.area_fraction=0; done ;;
+    kick)  # the single rod knocked off its cycle: 12 seeds x 30 kicks per type and dt (~3 CPU min)
+      for kick in "roll 50" "tilt 20" "vz 20" "along 4"; do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7; do
+        run kick kick --dt "$dt" --seeds 1:12 --kick-type ${kick% *} --kick ${kick#* } --kicks 30 --transient 0.3
+      done; done ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \

@@ -149,7 +149,7 @@ independent_starts_tables() {
       a: ms(.rod_along), r: ms(.rod_vxy), b: ms(.bead_vxy), u: ms(.unresolved_per_step),
       o: ms(.max_overlap_over_diameter), omax: (map(.max_overlap_over_diameter)|max),
       k: ms(.energy_clamps_per_step), c: ms(.cpu_per_sim_s), w: ms(.wall_per_sim_s),
-      loads: (map(.load|split(" ")[0]|tonumber)|"\(min) - \(max)")}) | sort_by(-.dt)' \
+      loads: (map(.load|split(" ")[0]|tonumber?)|if length > 0 then "\(min) - \(max)" else "not recorded" end)}) | sort_by(-.dt)' \
     "$input")
   echo
   echo "### $heading"
@@ -196,4 +196,17 @@ if [[ -s $d/flock_dt_starts.jsonl && -s $d/flock_dt_starts_cdba27b.jsonl ]]; the
   # (iv b) have that threshold too and are reused.
   independent_starts_tables "(iv c) Flock scene: independent starts, threshold fixed" "" \
     <(jq -c 'select(.dt == 5e-6)' "$d/flock_dt_starts.jsonl"; cat "$d/flock_dt_starts_cdba27b.jsonl")
+fi
+
+if [[ -s $d/rods_starts.jsonl ]]; then
+  # (iv d): the flock's rods without beads, independent starts.
+  independent_starts_tables "(iv d) The flock's rods alone (Phi_b = 0): independent starts" "" "$d/rods_starts.jsonl"
+fi
+if [[ -s $d/kick.jsonl ]]; then
+  echo
+  echo "### (iv d) The single rod knocked off its cycle"
+  echo
+  echo "| kick | dt (us) | speed before (mm/s) | lost per kick (mm) | reversed (% of kicks) | CPU s |"
+  echo "|---|---|---|---|---|---|"
+  jq -r '"| \(.kick_type) \(.kick) \(if .kick_type == "along" or .kick_type == "vz" then "mm/s" else "rad/s" end) | \(.dt*1e6) | \(.speed_before*1000|round/1000) | \(.lost_mm*1000|round/1000) +- \(.lost_mm_error*1000|round/1000) | \(.reversed_fraction*1000|round/10) +- \(.reversed_fraction_error*1000|round/10) | \(.cpu_s|round) |"' "$d/kick.jsonl"
 fi
