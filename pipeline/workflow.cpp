@@ -152,7 +152,7 @@ private:
     }
     for (const auto& [key, value] : document.items())
       if (!kTopLevelFields.count(key))
-        problems_.add("/" + pointer_token(key), "unknown field '" + key + "'");
+        problems_.add(std::string("/").append(pointer_token(key)), "unknown field '" + key + "'");
     if (document.contains("name") && !document["name"].is_string())
       problems_.add("/name", "must be a string, not " + describe_type(document["name"]));
     if (!document.contains("stages"))

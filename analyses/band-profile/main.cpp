@@ -65,13 +65,6 @@ Options parse(int argc, const char* const* argv) {
   return o;
 }
 
-std::vector<double> column(const std::vector<Vec2>& v, int component) {
-  std::vector<double> out;
-  for (const Vec2& x : v)
-    out.push_back(x[component]);
-  return out;
-}
-
 std::vector<double> interleave(const std::vector<Vec2>& v) {
   std::vector<double> out;
   for (const Vec2& x : v)

@@ -46,7 +46,8 @@ std::string build_info_json(std::string_view executable,
   hashes["build"] = component_hash("build");
   for (auto component : components) {
     hashes[std::string(component)] = component_hash(component);
-    identity_text += "\n" + std::string(component) + ":" + std::string(component_hash(component));
+    // appended piece by piece: "\n" + std::string(...) trips GCC 12's false -Wrestrict (PR 105329)
+    identity_text.append("\n").append(component).append(":").append(component_hash(component));
   }
   info["source_hashes"] = hashes;
   info["identity"] = sha256_hex(identity_text);
