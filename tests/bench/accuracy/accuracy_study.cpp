@@ -14,7 +14,8 @@
 //   accuracy_study flock --seconds T --transient T0 [--set solver.k=v]...
 //       the flock scene (L = 14, Phi_r = 0.11, Phi_b = 0.60): the state after T0 s with the
 //       default solver is the common start of every setting; then T s with the given settings:
-//       mean |v_xy| of beads and rods, rod speed along the axis, diagnostics.
+//       mean |v_xy| of beads and rods, rod speed along the axis, the fraction of rods moving tail
+//       first (speed along the axis negative, per sample), diagnostics.
 //   accuracy_study flock --independent --seeds A:B --seconds T --transient T0 [--set k=v]...
 //       independent realisations: per seed S, the whole run (random start, T0 s of transient,
 //       T s measured) under the scene seed S (initial condition and plate noise) and the given
@@ -69,7 +70,7 @@ struct Args {
   std::uint64_t seed_first = 1, seed_last = 8;
   std::string kick_type = "tilt"; // kick
   int kicks = 30;                 // kick: per seed
-  bool independent = false; // flock: a fresh start and transient per seed
+  bool independent = false;       // flock: a fresh start and transient per seed
   std::vector<std::string> sets;
   std::vector<std::string> variants; // flock: comma-separated key=value lists, one run each
 };
@@ -551,7 +552,7 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
                    const std::vector<std::string>& sets) {
   const std::int64_t total = steps_for(a.seconds, a.dt);
   const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
-  std::vector<double> beads, rods, along;
+  std::vector<double> beads, rods, along, reversed;
   std::uint64_t unresolved = 0, steps = 0, clamps = 0, contacts = 0;
   double overlap = 0;
   const std::uint64_t sweeps0 = sim.state().work.solver_sweeps;
@@ -567,10 +568,14 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
     const State& s = sim.state();
     beads.push_back(mean_horizontal_speed(s.beads.velocity));
     rods.push_back(mean_horizontal_speed(s.rods.velocity));
-    double u = 0;
-    for (std::size_t r = 0; r < s.rods.size(); ++r)
-      u += along_axis_speed(s, r) / double(s.rods.size());
+    double u = 0, tail_first = 0;
+    for (std::size_t r = 0; r < s.rods.size(); ++r) {
+      const double speed = along_axis_speed(s, r);
+      u += speed / double(s.rods.size());
+      tail_first += speed < 0 ? 1.0 / double(s.rods.size()) : 0.0;
+    }
     along.push_back(u);
+    reversed.push_back(tail_first);
     const Diagnostics& d = sim.state().diagnostics;
     unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
     contacts += d.contact_steps;
@@ -589,31 +594,34 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
                        {"solve", (t1.solve - times0.solve) / stage_total},
                        {"noise", (t1.noise - times0.noise) / stage_total},
                        {"projection", (t1.projection - times0.projection) / stage_total}};
-  return {{"dt", a.dt},
-          {"stage_fractions", stages},
-          {"sets", sets},
-          {"max_sweeps", m.max_sweeps},
-          {"velocity_tolerance", m.velocity_tolerance},
-          {"position_sweeps", m.position_sweeps},
-          {"transient", a.transient},
-          {"seconds", a.seconds},
-          {"rods", m.rod_count},
-          {"beads", m.bead_count},
-          {"bead_vxy", mean(beads)},
-          {"bead_vxy_error", block_error(beads)},
-          {"rod_vxy", mean(rods)},
-          {"rod_vxy_error", block_error(rods)},
-          {"rod_along", mean(along)},
-          {"rod_along_error", block_error(along)},
-          {"unresolved_per_step", double(unresolved) / double(steps)},
-          {"unresolved_per_contact", double(unresolved) / double(contacts)},
-          {"contacts_per_step", double(contacts) / double(steps)},
-          {"energy_clamps_per_step", double(clamps) / double(steps)},
-          {"mean_sweeps_per_step", double(sim.state().work.solver_sweeps - sweeps0) / double(total)},
-          {"max_sweeps_used", max_sweeps},
-          {"max_overlap_over_diameter", overlap},
-          {"cpu_per_sim_s", clock.cpu / simulated},
-          {"wall_per_sim_s", clock.wall / simulated}};
+  return {
+      {"dt", a.dt},
+      {"stage_fractions", stages},
+      {"sets", sets},
+      {"max_sweeps", m.max_sweeps},
+      {"velocity_tolerance", m.velocity_tolerance},
+      {"position_sweeps", m.position_sweeps},
+      {"transient", a.transient},
+      {"seconds", a.seconds},
+      {"rods", m.rod_count},
+      {"beads", m.bead_count},
+      {"bead_vxy", mean(beads)},
+      {"bead_vxy_error", block_error(beads)},
+      {"rod_vxy", mean(rods)},
+      {"rod_vxy_error", block_error(rods)},
+      {"rod_along", mean(along)},
+      {"rod_along_error", block_error(along)},
+      {"rod_reversed_fraction", mean(reversed)}, // rods moving tail first, per sample
+      {"rod_reversed_fraction_error", block_error(reversed)},
+      {"unresolved_per_step", double(unresolved) / double(steps)},
+      {"unresolved_per_contact", double(unresolved) / double(contacts)},
+      {"contacts_per_step", double(contacts) / double(steps)},
+      {"energy_clamps_per_step", double(clamps) / double(steps)},
+      {"mean_sweeps_per_step", double(sim.state().work.solver_sweeps - sweeps0) / double(total)},
+      {"max_sweeps_used", max_sweeps},
+      {"max_overlap_over_diameter", overlap},
+      {"cpu_per_sim_s", clock.cpu / simulated},
+      {"wall_per_sim_s", clock.wall / simulated}};
 }
 
 // --independent: per seed, the whole run (start, transient, measurement) under the scene seed.
@@ -622,8 +630,13 @@ std::vector<json> run_flock_independent(const Args& a) {
     throw std::runtime_error("flock --independent takes no --variant");
   const json scene = base_scene(a.dt);
   std::vector<json> out;
-  const char* keys[] = {"bead_vxy", "rod_vxy", "rod_along", "unresolved_per_step",
-                        "energy_clamps_per_step", "max_overlap_over_diameter", "cpu_per_sim_s"};
+  const char* keys[] = {"bead_vxy",
+                        "rod_vxy",
+                        "rod_along",
+                        "unresolved_per_step",
+                        "energy_clamps_per_step",
+                        "max_overlap_over_diameter",
+                        "cpu_per_sim_s"};
   std::vector<std::vector<double>> values(std::size(keys));
   for (std::uint64_t seed = a.seed_first; seed <= a.seed_last; ++seed) {
     std::vector<std::string> sets = a.sets;
@@ -646,13 +659,12 @@ std::vector<json> run_flock_independent(const Args& a) {
     std::fprintf(stderr, "flock seed %llu done\n", (unsigned long long)seed);
   }
   if (out.size() > 1) {
-    json summary = {{"dt", a.dt},        {"sets", a.sets},       {"independent", true},
-                    {"summary", true},   {"seeds", out.size()},  {"transient", a.transient},
+    json summary = {{"dt", a.dt},          {"sets", a.sets},      {"independent", true},
+                    {"summary", true},     {"seeds", out.size()}, {"transient", a.transient},
                     {"seconds", a.seconds}};
     for (std::size_t k = 0; k < std::size(keys); ++k)
-      summary[std::string(keys[k])] = {{"mean", mean(values[k])},
-                                       {"se", standard_error(values[k])},
-                                       {"sd", sd(values[k])}};
+      summary[std::string(keys[k])] = {
+          {"mean", mean(values[k])}, {"se", standard_error(values[k])}, {"sd", sd(values[k])}};
     out.push_back(summary);
   }
   return out;
