@@ -285,12 +285,18 @@ struct RodResult {
   std::vector<double> block_speeds; // 0.5 s block means
 };
 
-RodResult run_one_rod(const Args& a, std::uint64_t seed, std::vector<double>* theta) {
-  json scene = base_scene(a.dt);
+// One rod in an 18 mm periodic box (L = 4 rod lengths), no beads, under the scene seed `seed`.
+json single_rod_scene(double dt, std::uint64_t seed) {
+  json scene = base_scene(dt);
   scene["rods"] = {{"count", 1}};
   scene["beads"] = {{"count", 0}};
   scene["box"] = {{"L", 4}};
   scene["seed"] = seed;
+  return scene;
+}
+
+RodResult run_one_rod(const Args& a, std::uint64_t seed, std::vector<double>* theta) {
+  json scene = single_rod_scene(a.dt, seed);
   if (a.command == "tau")
     scene["noise"] = {{"eps", a.eps}};
   const Model m = make_model(scene, a.sets, "single rod");
@@ -409,17 +415,13 @@ void record_periods(Simulator& sim, int periods, std::int64_t per, std::vector<d
 
 json run_kick(const Args& a) {
   constexpr int kPeriods = 30;
-  const double period = 1 / 200.0;
-  const std::int64_t per = steps_for(period, a.dt), offset = steps_for(0.37e-3, a.dt);
+  const std::int64_t offset = steps_for(0.37e-3, a.dt);
   std::vector<double> curve(kPeriods, 0.0), lost, reference, reversed;
   Clock clock;
   for (std::uint64_t seed = a.seed_first; seed <= a.seed_last; ++seed) {
-    json scene = base_scene(a.dt);
-    scene["rods"] = {{"count", 1}};
-    scene["beads"] = {{"count", 0}};
-    scene["box"] = {{"L", 4}};
-    scene["seed"] = seed;
-    const Model m = make_model(scene, a.sets, "kicked rod");
+    const Model m = make_model(single_rod_scene(a.dt, seed), a.sets, "kicked rod");
+    const double period = 1 / m.frequency;
+    const std::int64_t per = steps_for(period, a.dt);
     if (std::abs(double(per) * a.dt - period) > 1e-3 * a.dt)
       throw std::runtime_error("kick: the plate period must be a whole number of steps");
     Simulator sim(m);
