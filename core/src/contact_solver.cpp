@@ -35,6 +35,12 @@
 // Contacts approaching slower than the restitution threshold (a resting contact builds up about
 // (1 + Gamma) g dt per step) are perfectly inelastic: no micro-bouncing of resting contacts.
 //
+// Late impacts. An impact on a plate is found at the end of the step in which it happened. By
+// default it is solved then, against the plate's velocity V(now); with solver.late_impacts =
+// "first_order" against V(now - tau) - g tau, tau = -gap / approach its lateness, which to first
+// order gives the velocity of the impact at its time followed by tau of free flight
+// (wall_impact, contact_solver.hpp; the projection then leaves the rebound u_n' tau).
+//
 // A contact alone in its island (most often a rod's sphere on a plate: 7 of the flock's 8 islands
 // per step) is solved exactly instead, phase by phase (coulomb_impulse): the normal target is
 // reached exactly, and the friction either sticks or slides exactly opposite to the final slip
@@ -97,14 +103,14 @@ int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
   return ws.local_index[body];
 }
 
-Vec3 relative_velocity(const SolverWorkspace& ws, const ContactConstraint& c, double wall_v) {
+Vec3 relative_velocity(const SolverWorkspace& ws, const ContactConstraint& c) {
   const SolverBody& a = ws.bodies[c.a];
   Vec3 u = a.v + a.w.cross(c.ra);
   if (c.b >= 0) {
     const SolverBody& b = ws.bodies[c.b];
     u -= b.v + b.w.cross(c.rb);
   } else {
-    u.z() -= wall_v;
+    u.z() -= c.wall_velocity;
   }
   return u;
 }
@@ -143,7 +149,14 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   t << c.t1, c.t2;
   c.tangent_mass = (t.transpose() * k * t).inverse();
   c.mu = contact.material.mu;
-  c.approach_speed = std::max(0.0, -relative_velocity(ws, c, wall_v).dot(c.n));
+  c.wall_velocity = wall_v;
+  c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
+  if (c.b < 0) {
+    const WallImpact impact = wall_impact(m, s.time, contact, c.approach_speed, wall_v);
+    c.wall_velocity = impact.velocity;
+    c.impact_tau = impact.tau;
+    c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
+  }
   c.restitution_target =
       c.approach_speed > m.restitution_threshold ? contact.material.e * c.approach_speed : 0;
   return c;
@@ -155,8 +168,8 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
 // cone, so every point of the segment between them does too. In the compression phase the step
 // along that segment is the exact minimiser of the kinetic energy, s = -dP.u / dP.K.dP clamped
 // to [0, 1], so no update raises the energy. Returns the change of the contact velocity.
-double solve_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v, bool restitution) {
-  const Vec3 u = relative_velocity(ws, c, wall_v);
+double solve_contact(SolverWorkspace& ws, ContactConstraint& c, bool restitution) {
+  const Vec3 u = relative_velocity(ws, c);
   double& pn = restitution ? c.pn_restitution : c.pn_compression;
   const double target = restitution ? c.restitution_target : 0.0;
   const double dpn = std::max(pn - (u.dot(c.n) - target) / c.normal_mass_inv, 0.0) - pn;
@@ -256,12 +269,11 @@ bool coulomb_impulse(const Mat3& w, const Vec3& b, double mu, double target, Vec
 // phase's impulse is Coulomb's law's (coulomb_impulse), its normal target met exactly. Returns
 // false, changing nothing, where that has no solution or would need the normal impulse to shrink
 // (then the phase is left to Gauss-Seidel and counted in `lone_fallbacks`).
-bool solve_lone_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v,
-                        bool restitution) {
+bool solve_lone_contact(SolverWorkspace& ws, ContactConstraint& c, bool restitution) {
   Mat3 basis;
   basis << c.n, c.t1, c.t2;
   const Mat3 w = basis.transpose() * c.k * basis;
-  const Vec3 u0 = basis.transpose() * relative_velocity(ws, c, wall_v);
+  const Vec3 u0 = basis.transpose() * relative_velocity(ws, c);
   const Vec3 p0(c.pn_compression, c.pt.x(), c.pt.y());
   const double target = restitution ? c.restitution_target : 0.0;
   if (!restitution && u0.x() >= 0)
@@ -280,9 +292,9 @@ bool solve_lone_contact(SolverWorkspace& ws, ContactConstraint& c, double wall_v
 // Sweeps one island's constraints (indices [begin, end) of ws.island_order) until no update
 // changes a contact velocity by more than the tolerance, or the cap; returns the sweeps used.
 int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::size_t end,
-                 double wall_v, bool restitution) {
+                 bool restitution) {
   if (end - begin == 1 &&
-      solve_lone_contact(ws, ws.constraints[ws.island_order[begin]], wall_v, restitution))
+      solve_lone_contact(ws, ws.constraints[ws.island_order[begin]], restitution))
     return 1;
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
@@ -290,8 +302,7 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
     // simultaneous contacts are visited biases neither end of a body.
     for (std::size_t i = 0; i < end - begin; ++i) {
       const std::size_t k = sweep % 2 ? begin + i : end - 1 - i;
-      change = std::max(change,
-                        solve_contact(ws, ws.constraints[ws.island_order[k]], wall_v, restitution));
+      change = std::max(change, solve_contact(ws, ws.constraints[ws.island_order[k]], restitution));
     }
     if (change <= m.velocity_tolerance)
       return sweep;
@@ -301,7 +312,7 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
 
 // Islands are independent (they share no body), so each is swept to its own convergence; the
 // sweep count reported is the largest over islands.
-int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitution) {
+int run_sweeps(const Model& m, SolverWorkspace& ws, bool restitution) {
   int most = 0;
   for (std::size_t k = 0; k < ws.island_order.size();) {
     const int island = ws.bodies[ws.constraints[ws.island_order[k]].a].island;
@@ -311,7 +322,7 @@ int run_sweeps(const Model& m, SolverWorkspace& ws, double wall_v, bool restitut
            ws.bodies[ws.constraints[ws.island_order[end]].a].island == island)
       impact |= ws.constraints[ws.island_order[end++]].restitution_target > 0;
     if (!restitution || impact)
-      most = std::max(most, sweep_island(m, ws, k, end, wall_v, restitution));
+      most = std::max(most, sweep_island(m, ws, k, end, restitution));
     k = end;
   }
   return most;
@@ -414,7 +425,16 @@ Vec3 coulomb(const Vec3& u, const Vec3& n, double inverse_k_t, double limit, con
 // file). Returns the approach speed; counts an unresolved contact.
 } // namespace
 
-double solve_isolated_contact(const Model& m, State& s, const Contact& c, double wall_v,
+WallImpact wall_impact(const Model& m, double now, const Contact& c, double approach,
+                       double wall_v) {
+  if (!m.late_impacts_first_order || (c.kind != ContactKind::base && c.kind != ContactKind::lid) ||
+      c.gap >= 0 || !restitutes(m, c.material, approach))
+    return {wall_v, 0};
+  const double tau = std::min(-c.gap / approach, m.dt);
+  return {wall_v + (m.base_velocity(now - tau) - m.base_velocity(now)) - m.gravity * tau, tau};
+}
+
+double solve_isolated_contact(const Model& m, State& s, Contact& c, double wall_v,
                               SolveReport& report) {
   SpherePairBodies b{&body_velocity(m, s, c.body_a),
                      &body_angular_velocity(m, s, c.body_a),
@@ -432,6 +452,11 @@ double solve_isolated_contact(const Model& m, State& s, const Contact& c, double
     b.inv_ib = m.bead_inverse_inertia;
   }
   const Vec3& n = c.normal;
+  WallImpact impact{wall_v, 0};
+  if (c.body_b < 0) { // a plate impact is solved against the plate as it moved at the impact
+    impact = wall_impact(m, s.time, c, std::max(0.0, -b.velocity(wall_v).dot(n)), wall_v);
+    wall_v = impact.velocity;
+  }
   const double k_n = b.inv_ma + b.inv_mb, normal_mass = 1 / k_n;
   const double k_t = k_n + b.ra.squaredNorm() * b.inv_ia + b.rb.squaredNorm() * b.inv_ib;
   const double inverse_k_t = 1 / k_t;
@@ -447,8 +472,10 @@ double solve_isolated_contact(const Model& m, State& s, const Contact& c, double
     const Vec3 pt_r = mu > 0 ? coulomb(u1, n, inverse_k_t, mu * (pn_c + pn_r), pt_c) : pt_c;
     b.apply(pn_r * n + (pt_r - pt_c));
   }
-  if (b.velocity(wall_v).dot(n) < -m.velocity_tolerance)
+  const double separation = b.velocity(wall_v).dot(n);
+  if (separation < -m.velocity_tolerance)
     ++report.unresolved;
+  c.rebound = impact.tau * std::max(0.0, separation);
   return approach;
 }
 
@@ -494,7 +521,7 @@ void solve_resting_contacts(const Model& m, State& s, Spheres& spheres,
   }
 }
 
-SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>& contacts,
+SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& contacts,
                            const ContactOrder& order, double wall_v, SolverWorkspace& ws) {
   SolveReport report;
   if (contacts.empty())
@@ -522,7 +549,7 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
     b.island = find_root(ws.island_parent, b.island);
   order_by_island(ws);
 
-  report.sweeps = std::max(report.sweeps, run_sweeps(m, ws, wall_v, false));
+  report.sweeps = std::max(report.sweeps, run_sweeps(m, ws, false));
   for (auto& b : ws.bodies) {
     b.v_compressed = b.v;
     b.w_compressed = b.w;
@@ -530,14 +557,19 @@ SolveReport solve_contacts(const Model& m, State& s, const std::vector<Contact>&
   const bool any_impact = std::any_of(ws.constraints.begin(), ws.constraints.end(),
                                       [](const auto& c) { return c.restitution_target > 0; });
   if (any_impact)
-    report.sweeps += run_sweeps(m, ws, wall_v, true);
+    report.sweeps += run_sweeps(m, ws, true);
   report.energy_clamps = guard_energy(ws, wall_v);
   report.coulomb_fallbacks = ws.lone_fallbacks;
   ws.lone_fallbacks = 0;
 
-  for (const auto& c : ws.constraints)
-    if (relative_velocity(ws, c, wall_v).dot(c.n) < -m.velocity_tolerance)
+  for (std::size_t j = 0; j < ws.constraints.size(); ++j) {
+    const ContactConstraint& c = ws.constraints[j];
+    const double separation = relative_velocity(ws, c).dot(c.n);
+    if (separation < -m.velocity_tolerance)
       ++report.unresolved;
+    if (c.impact_tau > 0) // constraint j is contact order.index[order.isolated + j]
+      contacts[order.index[order.isolated + j]].rebound = c.impact_tau * std::max(0.0, separation);
+  }
   for (const auto& b : ws.bodies) {
     body_velocity(m, s, b.body) = b.v;
     body_angular_velocity(m, s, b.body) = b.w;

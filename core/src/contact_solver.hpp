@@ -31,6 +31,8 @@ struct ContactConstraint {
   double normal_mass_inv;       // k_n = n^T K n
   Eigen::Matrix2d tangent_mass; // (T^T K T)^-1
   double mu, approach_speed, restitution_target;
+  double wall_velocity = 0; // the walls' vertical velocity this contact sees (wall_impact)
+  double impact_tau = 0;    // s, how long ago a late-found wall impact happened (wall_impact)
   double pn_compression = 0, pn_restitution = 0;
   Eigen::Vector2d pt = Eigen::Vector2d::Zero();
 };
@@ -58,7 +60,7 @@ struct SolveReport {
 // Resolves velocities for `contacts` at wall velocity `wall_velocity` (base, lid and side walls
 // move together along z), visiting them in `order` (contacts.hpp): the isolated sphere contacts
 // in closed form, the others by Gauss-Seidel. Writes the new velocities into `state`.
-SolveReport solve_contacts(const Model& model, State& state, const std::vector<Contact>& contacts,
+SolveReport solve_contacts(const Model& model, State& state, std::vector<Contact>& contacts,
                            const ContactOrder& order, double wall_velocity, SolverWorkspace& ws);
 
 // Whether a contact that approaches at `approach` (mm/s) has a restitution phase: slower impacts
@@ -69,8 +71,32 @@ inline bool restitutes(const Model& model, const Material& material, double appr
 
 // Resolves one isolated sphere contact (contacts.hpp) in closed form, as solve_contacts does;
 // returns its approach speed and counts it in `report` if it is left approaching.
-double solve_isolated_contact(const Model& model, State& state, const Contact& contact,
+double solve_isolated_contact(const Model& model, State& state, Contact& contact,
                               double wall_velocity, SolveReport& report);
+
+// A late-found impact on the base or the lid. A time-driven step finds an impact at the end of
+// the step in which it happened, the contact already -gap deep and approaching at `approach`: to
+// first order it happened tau = min(-gap / approach, dt) before `now`, when the plate moved at
+// V(now - tau) and the body moved faster by g tau along z (gravity has acted on it since). The
+// impact is solved against the wall velocity
+//   V_impact = V(now - tau) - g tau,
+// which gives the body the velocity that the impact at its time, followed by tau of free flight,
+// would have given it (to first order in tau); and the projection leaves the body u_n' tau off
+// the plate (Contact::rebound), u_n' its relative normal velocity after the impact, where the
+// rebound has carried it. Solving against V(now) and projecting onto the surface instead errs by
+// (1 + e)(A + g) tau in the normal velocity (A the plate's acceleration, up to 6.4 g: up to
+// 0.4 mm/s at dt = 5 us), enough to move the rods' choice between their head-first and
+// tail-first bouncing cycles (docs/ACCURACY.md (iv d)). Only impacts with a restitution phase
+// are treated so: a perfectly inelastic or resting contact leaves the body on the plate, moving
+// with it now. Other walls, and contacts that do not overlap, get wall_v and tau = 0, and so does
+// every contact unless the scene asks for it (solver.late_impacts = "first_order"; the default,
+// "end_of_step", solves every impact against V(now) and projects onto the surface).
+struct WallImpact {
+  double velocity; // mm/s, the walls' vertical velocity to solve against
+  double tau;      // s, how long ago the impact happened
+};
+WallImpact wall_impact(const Model& model, double now, const Contact& contact, double approach,
+                       double wall_v);
 
 // The speed at which a bead with vertical velocity v_z approaches the base (side 1) or the lid
 // (side -1) moving at wall_velocity; 0 when it separates.

@@ -35,6 +35,9 @@ struct Contact {
   double gap;                      // surface separation, negative when overlapping (mm)
   Material material;
   Vec3 shift_b; // periodic shift that brings body b next to a (zero for walls)
+  // How far the body has moved off a plate since an impact found late (mm, >= 0): the solver sets
+  // it (wall_impact, contact_solver.hpp), the overlap projection leaves that separation.
+  double rebound = 0;
 };
 
 // A rider's contact with its plate (neighbour_list.hpp): a bead resting on the base (side 1) or

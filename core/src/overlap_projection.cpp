@@ -137,7 +137,8 @@ struct Push {
 
 Push contact_push(const Model& m, const State& s, const Contact& c, double base_z, double lid_z) {
   const Geometry g = current_geometry(m, s, c, base_z, lid_z);
-  if (g.gap >= -kResolved)
+  const double gap = g.gap - c.rebound; // a late-found impact leaves its rebound (wall_impact)
+  if (gap >= -kResolved)
     return {false, {}, {}, {}};
   const Vec3 ra = g.point - body_position(m, s, c.body_a);
   double w = generalised_inverse_mass(m, s, c.body_a, ra, g.n);
@@ -146,7 +147,7 @@ Push contact_push(const Model& m, const State& s, const Contact& c, double base_
     rb = g.point - (body_position(m, s, c.body_b) + c.shift_b);
     w += generalised_inverse_mass(m, s, c.body_b, rb, g.n);
   }
-  return {true, ra, rb, (-g.gap / w) * g.n};
+  return {true, ra, rb, (-gap / w) * g.n};
 }
 
 using Island = ProjectionWorkspace::Island;
@@ -249,8 +250,8 @@ double project_isolated_contact(const Model& m, State& s, const Contact& c, doub
   if (c.kind == ContactKind::base || c.kind == ContactKind::lid) {
     // Nothing has moved the bead since the contact was found: its gap is still c.gap, and the
     // move is along z only.
-    if (c.gap < -kResolved)
-      body_position(m, s, c.body_a).z() -= c.gap * c.normal.z();
+    if (c.gap - c.rebound < -kResolved)
+      body_position(m, s, c.body_a).z() -= (c.gap - c.rebound) * c.normal.z();
   } else {
     const Geometry g = current_geometry(m, s, c, base_z, lid_z);
     if (g.gap < -kResolved) {

@@ -244,6 +244,16 @@ const std::vector<Key>& schema() {
        "mm/s",
        "impacts slower than this are perfectly inelastic (default: 2 (1+Gamma) g max(dt, 5 us))"},
       {"/solver/neighbour_skin", Kind::number, 0.2, 0, 10, true, {}, "mm", "Verlet-list skin"},
+      {"/solver/late_impacts",
+       Kind::text,
+       "end_of_step",
+       0,
+       0,
+       false,
+       {"end_of_step", "first_order"},
+       "",
+       "a plate impact found at the end of its step is solved then, or as it happened "
+       "(docs/physics.md)"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;
@@ -481,6 +491,7 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   m.position_sweeps = scene.at("solver").at("position_sweeps").get<int>();
   m.velocity_tolerance = num(scene, "/solver/velocity_tolerance");
   m.neighbour_skin = num(scene, "/solver/neighbour_skin");
+  m.late_impacts_first_order = scene.at("solver").at("late_impacts") == "first_order";
   // A resting contact builds up at most (g + peak plate acceleration) dt of approach speed per
   // step; twice that separates resting contact from real impacts (tens of mm/s). Below
   // kThresholdStep the threshold stays that of kThresholdStep: it is part of the model (which

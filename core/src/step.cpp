@@ -153,7 +153,7 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
   const double wall_v = m.base_velocity(s.time);
   NeighbourList& list = ws.neighbours;
   solve_resting_contacts(m, s, ws.spheres, ws.resting, wall_v);
-  for (const Contact& c : ws.lone_plate) {
+  for (Contact& c : ws.lone_plate) {
     const std::size_t bead = std::size_t(c.body_a) - m.rod_count;
     bring_bead_forward(ws.spheres, s, bead);
     const Vec3 position = s.beads.position[bead], velocity = s.beads.velocity[bead];

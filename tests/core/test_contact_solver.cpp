@@ -36,7 +36,7 @@ std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_
   SolverWorkspace ws;
   solve_contacts(m, s, contacts, order, wall_v, ws);
   SolveReport report;
-  for (const Contact& c : lone_plate)
+  for (Contact& c : lone_plate)
     solve_isolated_contact(m, s, c, wall_v, report);
   return contacts.size() + lone_plate.size();
 }
@@ -162,11 +162,14 @@ Vec3 random_unit(std::mt19937_64& rng) {
 
 // A rod with a random pose and velocities, and a bead, a second rod or the base touching one of
 // its spheres; returns the wall-frame energy change of one resolution relative to the start.
+// The tests give the base its velocity themselves: the model's plate does not vibrate and there
+// is no gravity, so an impact is solved at its own instant (no late-impact correction,
+// wall_impact).
 Model impact_model(double mu, double e, int partner) {
   return model_with(
       {{"rods", {{"count", partner == 1 ? 2 : 1}}},
        {"beads", {{"count", partner == 0 ? 1 : 0}}},
-       {"plates", {{"lid", false}}},
+       {"plates", {{"lid", false}, {"amplitude", 0.0}}},
        {"gravity", 0},
        {"materials",
         {{"particle_particle", {{"mu", mu}, {"e", e}}}, {"rod_plate", {{"mu", mu}, {"e", e}}}}}});
