@@ -36,10 +36,10 @@
 // (1 + Gamma) g dt per step) are perfectly inelastic: no micro-bouncing of resting contacts.
 //
 // Late impacts. An impact on a plate is found at the end of the step in which it happened. By
-// default it is solved then, against the plate's velocity V(now); with solver.late_impacts =
-// "first_order" against V(now - tau) - g tau, tau = -gap / approach its lateness, which to first
-// order gives the velocity of the impact at its time followed by tau of free flight
-// (wall_impact, contact_solver.hpp; the projection then leaves the rebound u_n' tau).
+// default (solver.late_impacts = "first_order") it is solved against V(now - tau) - g tau, tau =
+// -gap / approach its lateness, which to first order gives the velocity of the impact at its time
+// followed by tau of free flight (wall_impact, contact_solver.hpp; the projection then leaves the
+// rebound u_n' tau); "end_of_step" solves it against the plate's velocity V(now).
 //
 // A contact alone in its island (most often a rod's sphere on a plate: 7 of the flock's 8 islands
 // per step) is solved exactly instead, phase by phase (coulomb_impulse): the normal target is

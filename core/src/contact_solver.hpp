@@ -89,8 +89,9 @@ double solve_isolated_contact(const Model& model, State& state, Contact& contact
 // tail-first bouncing cycles (docs/ACCURACY.md (iv d)). Only impacts with a restitution phase
 // are treated so: a perfectly inelastic or resting contact leaves the body on the plate, moving
 // with it now. Other walls, and contacts that do not overlap, get wall_v and tau = 0, and so does
-// every contact unless the scene asks for it (solver.late_impacts = "first_order"; the default,
-// "end_of_step", solves every impact against V(now) and projects onto the surface).
+// every contact where the scene sets solver.late_impacts = "end_of_step" (the engine before
+// f80f600: every impact solved against V(now) and projected onto the surface); the default is
+// "first_order".
 struct WallImpact {
   double velocity; // mm/s, the walls' vertical velocity to solve against
   double tau;      // s, how long ago the impact happened

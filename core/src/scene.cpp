@@ -246,7 +246,7 @@ const std::vector<Key>& schema() {
       {"/solver/neighbour_skin", Kind::number, 0.2, 0, 10, true, {}, "mm", "Verlet-list skin"},
       {"/solver/late_impacts",
        Kind::text,
-       "end_of_step",
+       "first_order",
        0,
        0,
        false,

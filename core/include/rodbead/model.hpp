@@ -60,8 +60,8 @@ struct Model {
   double restitution_threshold = 0; // mm/s: impacts slower than this are perfectly inelastic
   double neighbour_skin = 0;        // mm
   // Plate impacts found at the end of their step: solved as they happened, to first order in the
-  // lateness (wall_impact, core/src/contact_solver.hpp), rather than at the end of the step.
-  bool late_impacts_first_order = false;
+  // lateness (wall_impact, core/src/contact_solver.hpp; the default), or at the end of the step.
+  bool late_impacts_first_order = true;
   // Validation only (not a scene key; tests set it): each step also tests every listed pair and
   // every sphere's walls, and counts in WorkCounters::schedule_misses the contacts that the
   // narrow phase's schedules skipped (always zero if the schedules are right). O(N) per step.
