@@ -8,6 +8,13 @@ set grid
 set key top right
 
 # ---------------------------------------------------------------- accuracy.png: error vs cost
+# Series of the default of 8ea12aa and later (solver.late_impacts = first_order), drawn where
+# tables.sh found their data: has_data(f) says whether a plot input is there.
+has_data(f) = system("[ -s ".f." ] && echo 1 || echo 0") eq "1"
+fo_impacts = dir.'/plot_impacts_first_order.dat'
+fo_rod = dir.'/plot_rod_first_order.dat'
+fo_bed = dir.'/plot_bed_first_order.dat'
+fo_flock = dir.'/plot_flock_starts_first_order.dat'
 set output out.'/accuracy.png'
 set multiplot layout 2,2 title "Error against run time (labels: dt in us; CPU time of one core on a shared machine)"
 
@@ -16,10 +23,8 @@ set logscale xy
 set xlabel "CPU s per simulated s"
 set ylabel "median |t - t_{exact}| over 40 heights (us)"
 set format y "10^{%T}"
-plot dir.'/plot_impacts.dat' u 6:($2*1e6) w lp pt 7 t "impact 2", \
-     ''                      u 6:($3*1e6) w lp pt 5 t "impact 3", \
-     ''                      u 6:($3*1e6):(sprintf("%g", $1*1e6)) w labels offset 1.5,0.7 notitle, \
-     ''                      u 6:($1*1e6) w l dt 2 lc rgb "gray" t "dt itself"
+fo_i = has_data(fo_impacts) ? ", fo_impacts u 6:($3 > 0 ? $3*1e6 : 1e-4) w lp pt 9 lc rgb 'dark-green' t 'impact 3, first\\_order (default)'" : ""
+eval("plot dir.'/plot_impacts.dat' u 6:($2*1e6) w lp pt 7 t 'impact 2, end\\_of\\_step', '' u 6:($3*1e6) w lp pt 5 t 'impact 3, end\\_of\\_step', '' u 6:($3*1e6):(sprintf('%g', $1*1e6)) w labels offset 1.5,0.7 notitle, '' u 6:($1*1e6) w l dt 2 lc rgb 'gray' t 'dt itself'".fo_i)
 unset format y
 
 set title "(ii) single rod: mean speed along the axis"
@@ -27,15 +32,13 @@ unset logscale y
 set logscale x
 set ylabel "v(dt) - v(0.625 us)  (mm/s)"
 set key top left
-plot dir.'/plot_rod.dat' u 4:2:3 w yerrorbars pt 7 t "16 starts x 2 s, +-1 s.e.", \
-     ''                  u 4:2:(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \
-     0 w l lc rgb "gray" notitle
+fo_r = has_data(fo_rod) ? ", fo_rod u 4:2:3 w yerrorbars pt 9 lc rgb 'dark-green' t 'first\\_order (default), +-1 s.e.'" : ""
+eval("plot dir.'/plot_rod.dat' u 4:2:3 w yerrorbars pt 7 t '16 starts x 2 s, end\\_of\\_step, +-1 s.e.', '' u 4:2:(sprintf('%g', $1*1e6)) w labels offset 0,1.2 notitle, 0 w l lc rgb 'gray' notitle".fo_r)
 
 set title "(iii) L = 14 bead bed: mean |v_{xy}| of the beads"
 set ylabel "v(dt) - v(0.625 us)  (mm/s)"
-plot dir.'/plot_bed.dat' u 4:2:3 w yerrorbars pt 7 t "3 beds x 1 s after 0.2 s (0.625 us: 1 x 0.5 s)", \
-     ''                  u 4:2:(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \
-     0 w l lc rgb "gray" notitle
+fo_b = has_data(fo_bed) ? ", fo_bed u 4:2:3 w yerrorbars pt 9 lc rgb 'dark-green' t 'first\\_order (default), 1 bed, vs its 1.25 us'" : ""
+eval("plot dir.'/plot_bed.dat' u 4:2:3 w yerrorbars pt 7 t '3 beds x 1 s after 0.2 s, end\\_of\\_step (0.625 us: 1 x 0.5 s)', '' u 4:2:(sprintf('%g', $1*1e6)) w labels offset 0,1.2 notitle, 0 w l lc rgb 'gray' notitle".fo_b)
 
 set title "(iv) flock scene (106 rods, 4738 beads): rod speed along the axis"
 set ylabel "v(dt) - v(1.25 us)  (mm/s)"
@@ -55,6 +58,11 @@ if (system("[ -s ".fs." ] && echo 1 || echo 0") eq "1") {
   vs = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $2}' ".fs))
   es = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $3}' ".fs))
   starts = ", fs u 8:($2 - vs):(sqrt($3**2 + es**2)) w yerrorbars pt 9 ps 1.5 lc rgb 'dark-blue' t 'independent starts, 16-40 per dt (60c4ffc), +-1 s.e.'"
+}
+if (has_data(fo_flock)) {
+  vfo = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $2}' ".fo_flock))
+  efo = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $3}' ".fo_flock))
+  starts = starts.", fo_flock u 8:($2 - vfo):(sqrt($3**2 + efo**2)) w yerrorbars pt 11 ps 1.5 lc rgb 'dark-green' t 'independent starts, first\\_order (default), 40 per dt, +-1 s.e.'"
 }
 plot dir.'/plot_flock_dt.dat' u 6:($2 - vf):(sqrt($3**2 + ef**2)) w yerrorbars pt 7 t "seed 1: 0.5 s after 0.3 s, +-1 s.e. (blocks)", \
      ''                       u 6:($2 - vf):(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \

@@ -210,3 +210,21 @@ if [[ -s $d/kick.jsonl ]]; then
   echo "|---|---|---|---|---|---|"
   jq -r '"| \(.kick_type) \(.kick) \(if .kick_type == "along" or .kick_type == "vz" then "mm/s" else "rad/s" end) | \(.dt*1e6) | \(.speed_before*1000|round/1000) | \(.lost_mm*1000|round/1000) +- \(.lost_mm_error*1000|round/1000) | \(.reversed_fraction*1000|round/10) +- \(.reversed_fraction_error*1000|round/10) | \(.cpu_s|round) |"' "$d/kick.jsonl"
 fi
+
+# The default of 8ea12aa and later (solver.late_impacts = first_order): the sections re-run with
+# it, as plot inputs beside end_of_step's (accuracy.gp draws both) and the mixture's table.
+if [[ -s $d/impacts_first_order.jsonl ]]; then
+  jq -r '"\(.dt) \(.median_abs_error_s[1]) \(.median_abs_error_s[2]) \(.mean_abs_error_s[1]) \(.mean_abs_error_s[2]) \(.cpu_per_sim_s)"' "$d/impacts_first_order.jsonl" > "$d/plot_impacts_first_order.dat"
+fi
+if [[ -s $d/rod_first_order.jsonl ]]; then
+  read -r vref eref <<< "$(jq -s -r 'min_by(.dt) | [.mean_speed, .speed_error] | @tsv' "$d/rod_first_order.jsonl")"
+  jq -r --argjson v "$vref" --argjson e "$eref" '"\(.dt) \(.mean_speed-$v) \((.speed_error*.speed_error+$e*$e)|sqrt) \(.cpu_per_sim_s) \(.mean_speed) \(.speed_error)"' "$d/rod_first_order.jsonl" > "$d/plot_rod_first_order.dat"
+fi
+if [[ -s $d/bed_first_order.jsonl ]]; then
+  read -r vref eref <<< "$(jq -s -r 'min_by(.dt) | [.mean_vxy, .vxy_error] | @tsv' "$d/bed_first_order.jsonl")"
+  jq -r --argjson v "$vref" --argjson e "$eref" '"\(.dt) \(.mean_vxy-$v) \((.vxy_error*.vxy_error+$e*$e)|sqrt) \(.cpu_per_sim_s) \(.mean_vxy) \(.vxy_error)"' "$d/bed_first_order.jsonl" > "$d/plot_bed_first_order.dat"
+fi
+if [[ -s $d/flock_dt_starts_first_order.jsonl ]]; then
+  independent_starts_tables "(iv e) Flock scene with first_order late impacts: independent starts" \
+    "$d/plot_flock_starts_first_order.dat" "$d/flock_dt_starts_first_order.jsonl"
+fi
