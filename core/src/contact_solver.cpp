@@ -151,8 +151,9 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   c.mu = contact.material.mu;
   c.wall_velocity = wall_v;
   c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
-  if (c.b < 0) {
-    const WallImpact impact = wall_impact(m, s.time, contact, c.approach_speed, wall_v);
+  const WallImpact impact =
+      c.b < 0 ? wall_impact(m, s.time, contact, c.approach_speed, wall_v) : WallImpact{wall_v, 0};
+  if (impact.tau > 0) { // a late impact: the approach against the plate as it moved then
     c.wall_velocity = impact.velocity;
     c.impact_tau = impact.tau;
     c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
@@ -452,15 +453,17 @@ double solve_isolated_contact(const Model& m, State& s, Contact& c, double wall_
     b.inv_ib = m.bead_inverse_inertia;
   }
   const Vec3& n = c.normal;
-  WallImpact impact{wall_v, 0};
-  if (c.body_b < 0) { // a plate impact is solved against the plate as it moved at the impact
-    impact = wall_impact(m, s.time, c, std::max(0.0, -b.velocity(wall_v).dot(n)), wall_v);
+  Vec3 u = b.velocity(wall_v);
+  const WallImpact impact = c.body_b < 0
+                                ? wall_impact(m, s.time, c, std::max(0.0, -u.dot(n)), wall_v)
+                                : WallImpact{wall_v, 0};
+  if (impact.tau > 0) { // a late plate impact: solved against the plate as it moved then
     wall_v = impact.velocity;
+    u = b.velocity(wall_v);
   }
   const double k_n = b.inv_ma + b.inv_mb, normal_mass = 1 / k_n;
   const double k_t = k_n + b.ra.squaredNorm() * b.inv_ia + b.rb.squaredNorm() * b.inv_ib;
   const double inverse_k_t = 1 / k_t;
-  const Vec3 u = b.velocity(wall_v);
   const double approach = std::max(0.0, -u.dot(n));
   const double pn_c = approach * normal_mass;
   const double mu = c.material.mu;

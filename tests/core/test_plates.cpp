@@ -90,23 +90,37 @@ double worst_error(const std::vector<double>& a, const std::vector<double>& b) {
 
 } // namespace
 
-TEST(Plates, BouncingBeadMatchesEventDrivenReference) {
+namespace {
+
+// Appends to `errors` the worst impact-time error over the first three impacts of a bead released
+// 0.2 mm above the vibrating base, against the exact event-driven reference, at each dt of kSteps
+// (later impacts chatter: intervals shrink and errors are amplified).
+constexpr double kSteps[] = {8e-6, 4e-6, 2e-6, 1e-6};
+
+void impact_time_errors(const char* late_impacts, std::vector<double>& errors) {
   const Model m = model_with({{"beads", {{"count", 1}}}, {"plates", {{"lid", false}}}});
   const double h0 = 0.2;
-  const int impacts = 3; // later impacts chatter: intervals shrink and errors are amplified
+  const int impacts = 3;
   const auto reference = rodbead::testing::reference_impacts(m, h0, impacts);
-  std::vector<double> errors;
-  for (double dt : {8e-6, 4e-6, 2e-6, 1e-6}) {
-    const auto engine = engine_impacts(dt, h0, impacts);
+  for (double dt : kSteps) {
+    const auto engine = engine_impacts(dt, h0, impacts, late_impacts);
     ASSERT_EQ(engine.size(), reference.size()) << "dt " << dt;
     errors.push_back(worst_error(engine, reference));
-    std::printf("end_of_step, dt %g s: worst impact-time error %.3g s\n", dt, errors.back());
-    // An impact is resolved at the end of the step in which the overlap opens, with the plate's
-    // position and velocity of that moment: an O(dt) error in the next flight, amplified by the
-    // bounce sequence. Measured worst errors over the first three impacts: 30, 7.0, 7.0, 3.8 us
-    // for dt = 8, 4, 2, 1 us (which step an impact falls in makes single halvings noisy).
-    EXPECT_LT(errors.back(), 5 * dt) << "dt " << dt;
+    std::printf("%s, dt %g s: worst impact-time error %.3g s\n", late_impacts, dt, errors.back());
   }
+}
+
+} // namespace
+
+TEST(Plates, BouncingBeadMatchesEventDrivenReference) {
+  // An impact is resolved at the end of the step in which the overlap opens, with the plate's
+  // position and velocity of that moment: an O(dt) error in the next flight, amplified by the
+  // bounce sequence. Measured worst errors over the first three impacts: 30, 7.0, 7.0, 3.8 us
+  // for dt = 8, 4, 2, 1 us (which step an impact falls in makes single halvings noisy).
+  std::vector<double> errors;
+  ASSERT_NO_FATAL_FAILURE(impact_time_errors("end_of_step", errors));
+  for (std::size_t i = 0; i < errors.size(); ++i)
+    EXPECT_LT(errors[i], 5 * kSteps[i]) << "dt " << kSteps[i];
   // First order overall: 8x smaller dt, error down by 8 (measured); require at least 4.
   EXPECT_LT(errors.back(), 0.25 * errors.front());
 }
@@ -118,18 +132,10 @@ TEST(Plates, LateImpactsSolvedAsTheyHappenedAreSecondOrder) {
   // carried it. What is left is second order in dt. Measured worst errors over the first three
   // impacts: 0.20, 0.020, 0.020, 0.0040 us for dt = 8, 4, 2, 1 us, 150 to 1,000 times below
   // end_of_step's (the test above).
-  const Model m = model_with({{"beads", {{"count", 1}}}, {"plates", {{"lid", false}}}});
-  const double h0 = 0.2;
-  const int impacts = 3;
-  const auto reference = rodbead::testing::reference_impacts(m, h0, impacts);
   std::vector<double> errors;
-  for (double dt : {8e-6, 4e-6, 2e-6, 1e-6}) {
-    const auto engine = engine_impacts(dt, h0, impacts, "first_order");
-    ASSERT_EQ(engine.size(), reference.size()) << "dt " << dt;
-    errors.push_back(worst_error(engine, reference));
-    std::printf("first_order, dt %g s: worst impact-time error %.3g s\n", dt, errors.back());
-    EXPECT_LT(errors.back(), 0.1 * dt) << "dt " << dt;
-  }
+  ASSERT_NO_FATAL_FAILURE(impact_time_errors("first_order", errors));
+  for (std::size_t i = 0; i < errors.size(); ++i)
+    EXPECT_LT(errors[i], 0.1 * kSteps[i]) << "dt " << kSteps[i];
   // Second order overall: 8x smaller dt, error down by 50 (measured); require at least 16.
   EXPECT_LT(errors.back(), errors.front() / 16);
 }
