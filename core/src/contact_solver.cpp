@@ -95,8 +95,8 @@ int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
   b.inverse_mass = 1 / b.mass;
   b.inertia = body_inertia(m, s, body);
   b.inverse_inertia = body_inverse_inertia(m, s, body);
-  b.v = b.v_before = body_velocity(m, s, body);
-  b.w = b.w_before = body_angular_velocity(m, s, body);
+  b.v = b.v_before = b.v_compressed = body_velocity(m, s, body);
+  b.w = b.w_before = b.w_compressed = body_angular_velocity(m, s, body);
   b.island = int(ws.bodies.size());
   ws.local_index[body] = int(ws.bodies.size());
   ws.bodies.push_back(b);
