@@ -27,8 +27,10 @@ use the process's CPU time; wall_s_per_sim_s is also given):
   beads_only_L14  beads only at Phi_b = 0.60, L = 14
   flock_L28       as flock_L14 at L = 28
 Beads get a 10 mm/s horizontal kick in a random direction (else the lattice start never
-collides); each scene is stepped --warmup steps (default 20000 = 0.1 s), then timed for
---steps steps (default 20000). --set overrides a scene key for every scene (e.g. time.dt=1e-5).
+collides); each scene is stepped --warmup steps, then timed for --steps steps (both by default
+0.1 s of simulated time at the scene's time step: 40000 steps at the default 2.5 us of the rod
+scenes, 20000 at the beads' 5 us). --set overrides a scene key for every scene (e.g.
+time.dt=1e-5).
 )";
 
 struct BenchScene {
@@ -73,11 +75,20 @@ nlohmann::json stage_fractions(const StageTimes& t) {
           {"projection", t.projection / total}};
 }
 
+// Steps in the default warm-up and timed windows: 0.1 s of simulated time.
+long default_steps(const Model& m) {
+  return std::lround(0.1 / m.dt);
+}
+
 nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& overrides,
                        long warmup, long steps) {
   nlohmann::json scene = bench.scene;
   apply_overrides(scene, overrides);
   Simulator sim(build_model(scene, std::string("bench scene ") + bench.name));
+  if (warmup < 0)
+    warmup = default_steps(sim.model());
+  if (steps < 0)
+    steps = default_steps(sim.model());
   stir_beads(sim.mutable_state());
   for (long i = 0; i < warmup; ++i)
     sim.step();
@@ -117,7 +128,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
 
 int bench_main(int argc, char** argv) {
   std::string only;
-  long steps = 20000, warmup = 20000;
+  long steps = -1, warmup = -1; // -1: 0.1 s of simulated time
   std::vector<std::string> overrides;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -139,8 +150,8 @@ int bench_main(int argc, char** argv) {
       return 2;
     }
   }
-  if (steps <= 0 || warmup < 0)
-    return std::fputs("rodbead bench: --steps must be > 0\n", stderr), 2;
+  if (steps == 0 || steps < -1 || warmup < -1)
+    return std::fputs("rodbead bench: --steps must be > 0 and --warmup >= 0\n", stderr), 2;
   bool ran = false;
   try {
     for (const auto& bench : reference_scenes()) {

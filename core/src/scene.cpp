@@ -196,7 +196,15 @@ const std::vector<Key>& schema() {
        {"random", "aligned"},
        "",
        "random isotropic non-overlapping, or every rod along +x; all at rest"},
-      {"/time/dt", Kind::number, 5e-6, 0, 1e-4, true, {}, "s", "time step (docs/ACCURACY.md)"},
+      {"/time/dt",
+       Kind::number,
+       nullptr,
+       0,
+       1e-4,
+       true,
+       {},
+       "s",
+       "time step (default: 2.5e-6 with rods, 5e-6 without; docs/ACCURACY.md)"},
       {"/time/duration", Kind::number, 1.0, 0, 1e7, true, {}, "s", "simulated time"},
       {"/time/output_interval",
        Kind::number,
@@ -475,8 +483,18 @@ void set_species(Model& m, const json& scene, const std::string& source) {
              std::to_string(3 * (m.rod.length + 1) / m.rod.length));
 }
 
+// The default time step is the largest that docs/ACCURACY.md's criterion (every observable within
+// two standard errors of its converged value) justifies for what the scene contains: the rods'
+// speed along their axis needs 2.5 us; beads alone pass from 20 us down, and keep 5 us, the
+// largest step at which the restitution threshold below is the model's and not the step's.
+constexpr double kRodStep = 2.5e-6;     // s
+constexpr double kBeadStep = 5e-6;      // s
+constexpr double kThresholdStep = 5e-6; // s
+
 void set_stepping(Model& m, const json& scene, const std::string& source) {
-  m.dt = num(scene, "/time/dt");
+  const json::json_pointer dt("/time/dt");
+  m.dt = scene.contains(dt) ? num(scene, "/time/dt") : m.rod_count ? kRodStep : kBeadStep;
+  m.scene[dt] = m.dt;
   m.duration = num(scene, "/time/duration");
   m.output_interval = num(scene, "/time/output_interval");
   const double ratio = m.output_interval / m.dt;
@@ -497,7 +515,6 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   // kThresholdStep the threshold stays that of kThresholdStep: it is part of the model (which
   // impacts restitute and which give the rods their noise kicks, docs/scene.md), and a threshold
   // shrinking with dt changed the model with the step (docs/ACCURACY.md).
-  constexpr double kThresholdStep = 5e-6; // s: the default time step
   const json& solver = scene.at("solver");
   m.restitution_threshold =
       solver.contains("restitution_threshold")

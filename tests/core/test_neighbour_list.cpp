@@ -114,7 +114,8 @@ TEST(NeighbourList, SchedulesMissNoContact) {
                           {"boundary", boundary_json},
                           {"plates", {{"lid", c.lid}}},
                           {"rods", {{"area_fraction", 0.15}}},
-                          {"beads", {{"area_fraction", 0.45}}}});
+                          {"beads", {{"area_fraction", 0.45}}},
+                          {"time", {{"dt", 5e-6}}}});
     m.check_schedule = true;
     State s = make_initial_state(m);
     std::mt19937_64 rng(11);

@@ -82,7 +82,7 @@ TEST(SceneValidation, TinySceneIsAccepted) {
   EXPECT_EQ(m.rod_count, 3u);
   EXPECT_EQ(m.bead_count, 20u);
   EXPECT_DOUBLE_EQ(m.box_length, 4 * 4.5);
-  EXPECT_EQ(m.steps_per_frame, 200);
+  EXPECT_EQ(m.steps_per_frame, 400); // 1 ms frames at the rods' default 2.5 us
   EXPECT_EQ(m.total_frames, 2);
 }
 
@@ -340,9 +340,15 @@ TEST(SceneDefaults, ArePapersValues) {
   EXPECT_EQ(m.boundary, LateralBoundary::none);
   EXPECT_TRUE(m.periodic());
   EXPECT_EQ(m.initial, InitialCondition::random);
-  // The restitution threshold defaults to 2 (g + a0 w^2) dt, far below the plate's 50 mm/s.
+  // The time step: 2.5 us with rods (the rods' axial speed needs it, docs/ACCURACY.md), 5 us
+  // for beads alone, and the resolved value is kept in the scene.
+  EXPECT_DOUBLE_EQ(m.dt, 2.5e-6);
+  EXPECT_EQ(m.scene.at("time").at("dt"), 2.5e-6);
+  EXPECT_DOUBLE_EQ(build_model(json{{"rods", {{"count", 0}}}}, kSource).dt, 5e-6);
+  // The restitution threshold defaults to 2 (g + a0 w^2) max(dt, 5 us), far below the plate's
+  // 50 mm/s.
   const double w = 2 * std::numbers::pi * 200;
-  EXPECT_NEAR(m.restitution_threshold, 2 * (9810 + 0.04 * w * w) * m.dt, 1e-9);
+  EXPECT_NEAR(m.restitution_threshold, 2 * (9810 + 0.04 * w * w) * 5e-6, 1e-9);
   EXPECT_LT(m.restitution_threshold, 0.05 * 0.04 * w);
   // The full scene, every default filled in, is kept for the outputs.
   EXPECT_EQ(m.scene.at("plates").at("gap"), 1.2);

@@ -6,8 +6,9 @@
 #   tests/bench/accuracy/run_study.sh [BUILD_DIR] [SECTION ...]
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
-# flock_dt_starts_fine rods_starts kick flock_solver tau tau_dt (default: all but flock_dt_starts*,
-# rods_starts and kick, which are run by name).
+# flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order kick
+# flock_solver tau tau_dt (default: all but flock_dt_starts*, rods_starts* and kick, which are run
+# by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -77,6 +78,19 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 20; ++seed)); do
         run rods_starts flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 0.5 --transient 0.3 \
           --set beads.area_fraction=0; done ;;
+    flock_dt_starts_first_order)  # (iv e): the protocol of flock_dt_starts with the default
+      # late_impacts = first_order: seeds 1-80 at 5, 2.5, 1.25 us, then 81-160 at 2.5 and 1.25 us
+      # (~50 CPU min at 3863f8f)
+      for ((seed = 1; seed <= 160; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6; do
+        ((seed > 80)) && [[ $dt == 5e-6 ]] && continue
+        run flock_dt_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3; done; done ;;
+    rods_starts_first_order)  # (iv e): rods_starts with first_order: seeds 1-80 at 2.5 and
+      # 1.25 us, 1-40 at 5 us, 1-20 at 0.625 and 0.3125 us (~25 CPU min at 3863f8f)
+      for ((seed = 1; seed <= 80; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do
+        { ((seed > 40)) && [[ $dt == 5e-6 ]]; } || { ((seed > 20)) && [[ $dt == *e-7 ]]; } && continue
+        run rods_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3 --set beads.area_fraction=0; done; done ;;
     kick)  # the single rod knocked off its cycle: 12 seeds x 30 kicks per type and dt (~3 CPU min)
       for kick in "roll 50" "tilt 20" "vz 20" "along 4"; do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7; do
         run kick kick --dt "$dt" --seeds 1:12 --kick-type ${kick% *} --kick ${kick#* } --kicks 30 --transient 0.3

@@ -228,3 +228,7 @@ if [[ -s $d/flock_dt_starts_first_order.jsonl ]]; then
   independent_starts_tables "(iv e) Flock scene with first_order late impacts: independent starts" \
     "$d/plot_flock_starts_first_order.dat" "$d/flock_dt_starts_first_order.jsonl"
 fi
+if [[ -s $d/rods_starts_first_order.jsonl ]]; then
+  independent_starts_tables "(iv e) The flock's rods alone with first_order late impacts: independent starts" \
+    "" "$d/rods_starts_first_order.jsonl"
+fi
