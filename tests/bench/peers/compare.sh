@@ -11,7 +11,8 @@
 #   VXY=0                      LAMMPS initial horizontal bead speed scale, m/s (default 0: at rest)
 #   SOFT_WARM=2000 SOFT_STEPS=4000     LAMMPS untimed / timed steps, soft (dt 2.5 us)
 #   STIFF_WARM=1000 STIFF_STEPS=4000   LAMMPS untimed / timed steps, stiff (dt 71 ns)
-#   RB_WARMUP=4000 RB_STEPS=20000      rodbead bench --warmup / --steps
+#   RB_WARMUP= RB_STEPS=       rodbead bench --warmup / --steps (default: the bench's own, 0.1 s
+#                              of simulated time each at the scene's default time step)
 #   REPEAT=1                   run every case REPEAT times and keep the fastest (shared machines)
 #   KEEP=dir                   keep the LAMMPS logs and rodbead JSON in dir
 # Single-core numbers: run it on an otherwise idle machine; it prints the load average it saw.
@@ -24,7 +25,9 @@ WALLS=${WALLS:-wiggle}
 VXY=${VXY:-0}
 SOFT_WARM=${SOFT_WARM:-2000}; SOFT_STEPS=${SOFT_STEPS:-4000}
 STIFF_WARM=${STIFF_WARM:-1000}; STIFF_STEPS=${STIFF_STEPS:-4000}
-RB_WARMUP=${RB_WARMUP:-4000}; RB_STEPS=${RB_STEPS:-20000}
+rb_window=()
+[[ -z "${RB_WARMUP:-}" ]] || rb_window+=(--warmup "$RB_WARMUP")
+[[ -z "${RB_STEPS:-}" ]] || rb_window+=(--steps "$RB_STEPS")
 REPEAT=${REPEAT:-1}
 [[ "$REPEAT" =~ ^[1-9][0-9]*$ ]] || { echo "compare.sh: REPEAT must be a positive integer" >&2; exit 2; }
 
@@ -75,7 +78,7 @@ for ((k = 1; k <= REPEAT; k++)); do
     echo "# rodbead bench --scene $scene ..." >&2
     # process CPU time over elapsed time, a contention check (the bench reports wall time only)
     start=$(date +%s.%N); t0=$(awk '{print $14+$15+$16+$17}' /proc/$$/stat)
-    "$RODBEAD" bench --scene "$scene" --warmup "$RB_WARMUP" --steps "$RB_STEPS" >"$tmp/$scene.$k.json" ||
+    "$RODBEAD" bench --scene "$scene" "${rb_window[@]}" >"$tmp/$scene.$k.json" ||
       die "rodbead bench --scene $scene failed"
     t1=$(awk '{print $14+$15+$16+$17}' /proc/$$/stat); end=$(date +%s.%N)
     awk -v a="$t0" -v b="$t1" -v s="$start" -v e="$end" -v hz="$(getconf CLK_TCK)" \
