@@ -6,9 +6,9 @@
 #   tests/bench/accuracy/run_study.sh [BUILD_DIR] [SECTION ...]
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
-# flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order kick
-# flock_solver tau tau_dt (default: all but flock_dt_starts*, rods_starts* and kick, which are run
-# by name).
+# flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
+# solver_starts kick flock_solver tau tau_dt (default: all but flock_dt_starts*, rods_starts*,
+# solver_starts and kick, which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -91,6 +91,13 @@ for section in "${sections[@]}"; do
         { ((seed > 40)) && [[ $dt == 5e-6 ]]; } || { ((seed > 20)) && [[ $dt == *e-7 ]]; } && continue
         run rods_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3 --set beads.area_fraction=0; done; done ;;
+    solver_starts)  # solver knobs at the default 2.5 us, independent starts paired by seed with
+      # flock_dt_starts_first_order's default-solver runs (seeds 1-32; ~17 CPU min at e58b87f)
+      for ((seed = 1; seed <= 32; ++seed)); do
+        for knob in solver.max_sweeps=5 solver.max_sweeps=10 solver.max_sweeps=20 \
+          solver.velocity_tolerance=1e-2 solver.position_sweeps=5; do
+          run solver_starts flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 0.5 \
+            --transient 0.3 --set "$knob"; done; done ;;
     kick)  # the single rod knocked off its cycle: 12 seeds x 30 kicks per type and dt (~3 CPU min)
       for kick in "roll 50" "tilt 20" "vz 20" "along 4"; do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7; do
         run kick kick --dt "$dt" --seeds 1:12 --kick-type ${kick% *} --kick ${kick#* } --kicks 30 --transient 0.3

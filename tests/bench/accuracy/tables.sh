@@ -232,3 +232,34 @@ if [[ -s $d/rods_starts_first_order.jsonl ]]; then
   independent_starts_tables "(iv e) The flock's rods alone with first_order late impacts: independent starts" \
     "" "$d/rods_starts_first_order.jsonl"
 fi
+if [[ -s $d/solver_starts.jsonl && -s $d/flock_dt_starts_first_order.jsonl ]]; then
+  # Solver knobs at the default 2.5 us: each knob's independent starts against the default solver's
+  # runs of the same seeds (flock_dt_starts_first_order at 2.5 us), paired by seed: the start is the
+  # same, so the pair's difference is free of most of the scatter between starts.
+  echo
+  echo "### Solver knobs at dt = 2.5 us: independent starts, paired by seed with the default solver"
+  echo
+  echo "| setting | starts | rod speed along axis (mm/s) | paired difference (mm/s) | bead <\|v_xy\|>, paired difference (mm/s) | tail first, paired difference | unresolved per step | max overlap / d (mean) | mean sweeps per step | solve / projection share | CPU s per sim. s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  jq -s -r "$SIG"'
+    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
+      | {m: $m, se: (if $n > 1 then (($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt else 0 end)};
+    def pm(f; k): "\(f.m*k|round/k) +- \(f.se*k|round/k)";
+    (map(select(.summary|not)) | group_by(.sets | map(select(startswith("seed=")|not)) | join(","))) as $groups
+    | ($default | map(select((.dt - 2.5e-6)|fabs < 1e-12))
+       | map({key: (.seed|tostring), value: .}) | from_entries) as $ref
+    | $groups[] as $g
+    | ($g | map(select($ref[.seed|tostring]))) as $p
+    | ($p | map(. as $x | $ref[$x.seed|tostring] as $r
+        | {a: .rod_along, da: (.rod_along - $r.rod_along), db: (.bead_vxy - $r.bead_vxy),
+           dr: (.rod_reversed_fraction - $r.rod_reversed_fraction), u: .unresolved_per_step,
+           o: .max_overlap_over_diameter, s: .mean_sweeps_per_step, c: .cpu_per_sim_s,
+           fs: .stage_fractions.solve, fp: .stage_fractions.projection})) as $q
+    | "| \($g[0].sets|map(select(startswith("solver.")))|join(", ")) | \($q|length) | \($q|ms(.a)|pm(.;1000)) | \($q|ms(.da)|pm(.;1000)) | \($q|ms(.db)|pm(.;1000)) | \($q|ms(.dr*100)|pm(.;10)) % | \($q|ms(.u).m|sig2) | \($q|ms(.o).m|sig2) | \($q|ms(.s).m*100|round/100) | \($q|ms(.fs).m*100|round) % / \($q|ms(.fp).m*100|round) % | \($q|ms(.c).m*100|round/100) |"
+  ' --slurpfile default "$d/flock_dt_starts_first_order.jsonl" "$d/solver_starts.jsonl"
+  jq -s -r "$SIG"'
+    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m | {m: $m};
+    map(select(.dt != null and ((.dt - 2.5e-6)|fabs < 1e-12) and .seed <= 32 and (.sets|map(startswith("solver."))|any|not)))
+    | "| default (max_sweeps 50, velocity_tolerance 1e-6 mm/s, position_sweeps 20) | \(length) | \(ms(.rod_along).m*1000|round/1000) | - | - | - | \(ms(.unresolved_per_step).m|sig2) | \(ms(.max_overlap_over_diameter).m|sig2) | \(ms(.mean_sweeps_per_step).m*100|round/100) | \(ms(.stage_fractions.solve).m*100|round) % / \(ms(.stage_fractions.projection).m*100|round) % | \(ms(.cpu_per_sim_s).m*100|round/100) |"
+  ' "$d/flock_dt_starts_first_order.jsonl"
+fi
