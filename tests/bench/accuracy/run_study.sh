@@ -85,9 +85,9 @@ for section in "${sections[@]}"; do
         ((seed > 80)) && [[ $dt == 5e-6 ]] && continue
         run flock_dt_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3; done; done ;;
-    rods_starts_first_order)  # (iv e): rods_starts with first_order: seeds 1-80 at 2.5 and
-      # 1.25 us, 1-40 at 5 us, 1-20 at 0.625 and 0.3125 us (~25 CPU min at 3863f8f)
-      for ((seed = 1; seed <= 80; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do
+    rods_starts_first_order)  # (iv e): rods_starts with first_order: seeds 1-160 at 2.5 and
+      # 1.25 us, 1-40 at 5 us, 1-20 at 0.625 and 0.3125 us (~35 CPU min at 3863f8f)
+      for ((seed = 1; seed <= 160; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do
         { ((seed > 40)) && [[ $dt == 5e-6 ]]; } || { ((seed > 20)) && [[ $dt == *e-7 ]]; } && continue
         run rods_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3 --set beads.area_fraction=0; done; done ;;
