@@ -105,19 +105,22 @@ if [[ -s $d/flock_solver.jsonl ]]; then
   jq -r '"\(.max_sweeps) \(.velocity_tolerance) \(.position_sweeps) \(.bead_vxy) \(.bead_vxy_error) \(.unresolved_per_step) \(.max_overlap_over_diameter) \(.cpu_per_sim_s) \(.rod_along) \(.rod_along_error) \(.mean_sweeps_per_step) \(.stage_fractions.solve // "NaN") \(.stage_fractions.projection // "NaN")"' "$d/flock_solver.jsonl" > "$d/plot_solver.dat"
 fi
 
-if [[ -s $d/tau.jsonl ]]; then
+# The heading autocorrelation table, its plot inputs and the fit of tau ~ eps^b, for one set:
+# tau_tables SUFFIX HEADING reads tau$SUFFIX.jsonl and tau_dt$SUFFIX.jsonl (if present).
+tau_tables() {
+  local suffix=$1 heading=$2
   echo
-  echo "### Single rod: heading autocorrelation time against eps (dt = 5 us)"
+  echo "### $heading"
   echo
   echo "| eps (1/mm) | starts x s | tau from C(t) (s) | tau = 1/D from <dtheta^2> (s) | fit window (s) | C at window end | mean speed (mm/s) | starts with mean speed > 0 | kicks per s | CPU s per sim. s |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
-  for f in tau tau_dt; do
+  for f in tau$suffix tau_dt$suffix; do
     [[ -s $d/$f.jsonl ]] || continue
     jq -r '"| \(.eps)\(if .dt != 5e-6 then " (dt \(.dt*1e6) us)" else "" end) | \(.starts) x \(.seconds) | \(.tau|tostring|.[0:6]) +- \(.tau_error|tostring|.[0:5]) | \(.tau_msd|tostring|.[0:6]) +- \(.tau_msd_error|tostring|.[0:5]) | \(.fit_window*100|round/100) | \(.C_at_window_end*1000|round/1000) | \(.mean_speed*100|round/100) +- \(.speed_error*100|round/100) | \([.per_seed[]|select(.speed>0)]|length)/\(.starts) | \(.kicks_per_s|round) | \(.cpu_per_sim_s*1000|round/1000) |"' "$d/$f.jsonl"
   done
-  jq -r '"\(.eps) \(.tau) \(.tau_error) \(.tau_msd) \(.tau_msd_error)"' "$d/tau.jsonl" > "$d/plot_tau.dat"
-  : > "$d/plot_tau_curves.dat"
-  jq -r '"# eps \(.eps) tau \(.tau)\n" + ([.curve[]|"\(.[0]) \(.[1])"]|join("\n")) + "\n\n"' "$d/tau.jsonl" >> "$d/plot_tau_curves.dat"
+  jq -r '"\(.eps) \(.tau) \(.tau_error) \(.tau_msd) \(.tau_msd_error)"' "$d/tau$suffix.jsonl" > "$d/plot_tau$suffix.dat"
+  : > "$d/plot_tau_curves$suffix.dat"
+  jq -r '"# eps \(.eps) tau \(.tau)\n" + ([.curve[]|"\(.[0]) \(.[1])"]|join("\n")) + "\n\n"' "$d/tau$suffix.jsonl" >> "$d/plot_tau_curves$suffix.dat"
   # Weighted least squares of ln tau = a + b ln eps (sigma = error / tau), chi^2-scaled error.
   echo
   jq -s -r '
@@ -128,8 +131,12 @@ if [[ -s $d/tau.jsonl ]]; then
     | ($p|map(.w*(.y-$a-$b*.x)*(.y-$a-$b*.x))|add) as $chi2
     | (($sw/$det) * ([1, $chi2/(($p|length)-2)]|max) | sqrt) as $sb
     | "Fit of tau from C(t): tau = \($a|exp|tostring|.[0:6]) s x (eps / (1/mm))^b with b = \($b*1000|round/1000) +- \($sb*1000|round/1000) (chi^2 = \($chi2*100|round/100) for \($p|length) points; error scaled by sqrt(chi^2/dof) when > 1)."
-  ' "$d/tau.jsonl" | tee "$d/plot_tau_fit.txt"
-fi
+  ' "$d/tau$suffix.jsonl" | tee "$d/plot_tau_fit$suffix.txt"
+}
+[[ ! -s $d/tau.jsonl ]] ||
+  tau_tables "" "Single rod: heading autocorrelation time against eps (dt = 5 us, end_of_step)"
+[[ ! -s $d/tau_first_order.jsonl ]] ||
+  tau_tables _first_order "Single rod: heading autocorrelation time against eps (dt = 5 us, first_order)"
 
 # Tables of a set of fully independent realisations (flock --independent): per seed its own random
 # start, transient and measurement. Arguments: heading, file for the plot data ('' for none), file of
