@@ -27,14 +27,16 @@ echo "|---|---|---|---|---|---|---|---|---|"
 jq -r --argjson v "$vref" --argjson e "$eref" "$SIG"'"| \(.dt*1e6) | \(.mean_speed*10000|round/10000) | \(.speed_error|sig2) | \(.speed_sd|sig2) | \(.head_first_starts)/\(.starts) | \((.mean_speed-$v)*10000|round/10000) +- \(((.speed_error*.speed_error+$e*$e)|sqrt)*10000|round/10000) | \((.mean_speed-$v)/$v*100000|round/1000) % | \([.per_seed[].kicks_per_s]|add/length|round) | \(.cpu_per_sim_s*1000|round/1000) |"' "$d/rod.jsonl"
 jq -r --argjson v "$vref" --argjson e "$eref" '"\(.dt) \(.mean_speed-$v) \((.speed_error*.speed_error+$e*$e)|sqrt) \(.cpu_per_sim_s) \(.mean_speed) \(.speed_error)"' "$d/rod.jsonl" > "$d/plot_rod.dat"
 
-if [[ -s $d/rod_mu_e.jsonl ]]; then
+for scheme in "" _first_order; do
+  [[ -s $d/rod_mu_e$scheme.jsonl ]] || continue
   echo
-  echo "Rod-plate e and mu (dt = 5 us, 16 starts x 2 s; the default is e = 0.1, mu = 0.03):"
+  label=${scheme#_}
+  echo "Rod-plate e and mu (dt = 5 us, 16 starts x 2 s, late impacts ${label:-end_of_step}; the default is e = 0.1, mu = 0.03):"
   echo
   echo "| setting | mean speed (mm/s) | s.e. | s.d. over starts | head-first starts |"
   echo "|---|---|---|---|---|"
-  jq -r "$SIG"'"| \(.sets|join(" ")) | \(.mean_speed*1000|round/1000) | \(.speed_error|sig2) | \(.speed_sd|sig2) | \(.head_first_starts)/\(.starts) |"' "$d/rod_mu_e.jsonl"
-fi
+  jq -r "$SIG"'"| \(.sets|join(" ")) | \(.mean_speed*1000|round/1000) | \(.speed_error|sig2) | \(.speed_sd|sig2) | \(.head_first_starts)/\(.starts) |"' "$d/rod_mu_e$scheme.jsonl"
+done
 
 echo
 echo "### (iii) L = 14 bead bed: mean horizontal bead speed (beads only, Phi_b = 0.60)"
