@@ -17,7 +17,7 @@ json scene(int rods, int beads) {
   return {{"box", {{"L", 4}}},
           {"rods", {{"count", rods}}},
           {"beads", {{"count", beads}}},
-          {"time", {{"duration", 0.01}, {"output_interval", 0.001}}}};
+          {"time", {{"dt", 5e-6}, {"duration", 0.01}, {"output_interval", 0.001}}}};
 }
 
 json with(json s, const json& patch) {
@@ -35,7 +35,7 @@ State stepped(const json& s, int steps) {
   return sim.state();
 }
 
-// Two plate periods at the default 5 us step: every rod is thrown off the base and lands again.
+// Two plate periods at the scene's 5 us step: every rod is thrown off the base and lands again.
 constexpr int kPeriods2 = 2000;
 
 } // namespace
@@ -164,7 +164,7 @@ json disk_scene(double phi_r, double phi_b) {
           {"boundary", {{"type", "circle"}}},
           {"rods", {{"area_fraction", phi_r}}},
           {"beads", {{"area_fraction", phi_b}}},
-          {"time", {{"duration", 0.01}, {"output_interval", 0.001}}}};
+          {"time", {{"dt", 5e-6}, {"duration", 0.01}, {"output_interval", 0.001}}}};
 }
 
 } // namespace
@@ -197,7 +197,7 @@ TEST(Cost, NothingEntersTheAnnulusCoreOrLeavesIt) {
                   {"boundary", {{"type", "annulus"}, {"inner_diameter", 4.0}}},
                   {"rods", {{"area_fraction", 0.05}}},
                   {"beads", {{"area_fraction", 0.10}}},
-                  {"time", {{"duration", 0.01}, {"output_interval", 0.001}}}};
+                  {"time", {{"dt", 5e-6}, {"duration", 0.01}, {"output_interval", 0.001}}}};
   const Model m = build_model(s, "annulus");
   ASSERT_GT(m.rod_count, 0u);
   const Reach start = reach(m, make_initial_state(m));

@@ -23,10 +23,15 @@ struct Start {
   std::vector<double> theta; // unwrapped in-plane heading every `sample` s after the transient
 };
 
-// One rod in an 18 mm periodic box (L = 4), the paper's plates and materials, random heading.
+// One rod in an 18 mm periodic box (L = 4), the paper's plates and materials, random heading;
+// dt = 5 us, where a lone rod's speed is converged (docs/ACCURACY.md (ii)), not the 2.5 us that
+// scenes with rods default to for the collisions between rods.
 Start run_start(double eps, std::uint64_t seed, double transient, double seconds, double sample) {
-  const Model m = model_with(
-      {{"rods", {{"count", 1}}}, {"box", {{"L", 4}}}, {"seed", seed}, {"noise", {{"eps", eps}}}});
+  const Model m = model_with({{"rods", {{"count", 1}}},
+                              {"box", {{"L", 4}}},
+                              {"seed", seed},
+                              {"noise", {{"eps", eps}}},
+                              {"time", {{"dt", 5e-6}}}});
   Simulator sim(m);
   const auto steps = [&](double t) { return std::int64_t(std::llround(t / m.dt)); };
   for (std::int64_t i = 0, n = steps(transient); i < n; ++i)

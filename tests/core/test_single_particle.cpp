@@ -62,7 +62,7 @@ MeanError mean_and_error(const std::vector<double>& values) {
 TEST(SingleParticle, RodMovesTowardsItsHead) {
   // Eight independent rods (seeds 1-8: random headings), 2 s each. A minority of starts can fall
   // into a tail-first rocking state at e = 0.1, so the test asks for the mean over starts, not
-  // for every start. Measured (dt = 5 us): see docs/physics.md.
+  // for every start. Measured (dt = 5 us, the default step then): see docs/physics.md.
   std::vector<double> speeds;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     speeds.push_back(run_rod({}, 2.0, seed).speed_along_axis);
