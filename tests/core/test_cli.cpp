@@ -205,6 +205,24 @@ TEST_F(Cli, HelpExitsZeroWithUsage) {
   EXPECT_TRUE(leftovers().empty());
 }
 
+TEST_F(Cli, BenchRunsEachSceneAtItsDefaultStep) {
+  // The bench times every scene at the time step a run of it gets by default (docs/scene.md):
+  // 5 us for beads alone, 2.5 us with rods; --steps and --warmup count steps.
+  for (const auto& [scene, dt] :
+       {std::pair{"beads_only_L14", 5e-6}, std::pair{"flock_L14", 2.5e-6}}) {
+    const Result r = run(std::string("bench --scene ") + scene + " --warmup 0 --steps 3");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json line = json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(line.is_discarded()) << r.out;
+    EXPECT_EQ(line["scene"], scene);
+    EXPECT_DOUBLE_EQ(line["dt"].get<double>(), dt) << scene;
+    EXPECT_EQ(line["steps"], 3) << scene;
+    EXPECT_GT(line["sphere_steps_per_s_per_core"].get<double>(), 0) << scene;
+  }
+  EXPECT_NE(run("bench --scene flock_L14 --steps 0").code, 0);
+  EXPECT_NE(run("bench --scene no_such_scene --steps 1").code, 0);
+}
+
 TEST_F(Cli, BuildInfoIsJsonWithIdentity) {
   const Result r = run("simulate --build-info");
   EXPECT_EQ(r.code, 0);
