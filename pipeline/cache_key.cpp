@@ -33,7 +33,7 @@ std::string short_key(const json& key) {
 std::string short_keys(const json& keys) {
   std::string out;
   for (const auto& key : keys)
-    out += (out.empty() ? "" : ",") + short_key(key);
+    out.append(out.empty() ? "" : ",").append(short_key(key));
   return "[" + out + "]";
 }
 

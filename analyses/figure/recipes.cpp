@@ -1135,7 +1135,7 @@ Figure order_time(const Options& o, const Inputs& in) {
                   std::to_string(s->seed) +
                   (s->initial != "random" ? std::string(", ") + s->initial : std::string())
             : label;
-      data += datablock("P" + std::to_string(i), {t, p});
+      data += datablock(std::string("P") + std::to_string(i), {t, p});
       all.emplace_back(t, p);
       plot += std::string(i ? ", " : "") + "$P" + std::to_string(i) + " u 1:2 w l lt " +
               std::to_string(i + 1) + " title " + quoted(label);

@@ -16,7 +16,8 @@ bool path_exists(hid_t file, const std::string& path) {
   std::size_t start = 1;
   while (start <= path.size()) {
     const std::size_t end = path.find('/', start);
-    prefix += "/" + path.substr(start, end - start);
+    prefix += '/';
+    prefix.append(path, start, end - start);
     if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0)
       return false;
     if (end == std::string::npos)
@@ -84,7 +85,8 @@ void ensure_groups(hid_t file, const std::string& path) {
   Handle gcpl = untracked_group_plist();
   while (start <= path.size()) {
     const std::size_t end = path.find('/', start);
-    prefix += "/" + path.substr(start, end - start);
+    prefix += '/';
+    prefix.append(path, start, end - start);
     if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) {
       Handle group =
           group_handle(H5Gcreate2(file, prefix.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));

@@ -529,7 +529,8 @@ void apply_overrides(json& scene, const std::vector<std::string>& overrides) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
       throw SceneError("--set " + item + ": expected dotted.key=value");
-    std::string path = "/" + item.substr(0, eq);
+    std::string path = "/";
+    path.append(item, 0, eq);
     for (auto& c : path)
       if (c == '.')
         c = '/';

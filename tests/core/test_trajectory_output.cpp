@@ -310,8 +310,8 @@ TEST_F(Trajectory, SpeciesGroupsFollowTheScene) {
   };
   for (const Case c : {Case{3, 20}, Case{0, 20}, Case{3, 0}}) {
     SCOPED_TRACE("rods " + std::to_string(c.rods) + " beads " + std::to_string(c.beads));
-    const std::string out = run(scene(c.rods, c.beads), "r" + std::to_string(c.rods) + "b" +
-                                                            std::to_string(c.beads) + ".h5");
+    const std::string out = run(scene(c.rods, c.beads), std::string("r") + std::to_string(c.rods) +
+                                                            "b" + std::to_string(c.beads) + ".h5");
     H5 file(H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     ASSERT_GE(file, 0);
     EXPECT_EQ(exists(file, "/particles/rods"), c.rods > 0);
