@@ -7,8 +7,8 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts kick flock_solver tau tau_dt (default: all but flock_dt_starts*, rods_starts*,
-# solver_starts and kick, which are run by name).
+# solver_starts rods_probes kick flock_solver tau tau_dt (default: all but flock_dt_starts*,
+# rods_starts*, solver_starts, rods_probes and kick, which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -91,6 +91,13 @@ for section in "${sections[@]}"; do
         { ((seed > 40)) && [[ $dt == 5e-6 ]]; } || { ((seed > 20)) && [[ $dt == *e-7 ]]; } && continue
         run rods_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3 --set beads.area_fraction=0; done; done ;;
+    rods_probes)  # (iv e): what the 5 us error of the rods alone depends on; one model setting
+      # changed per variant, seeds 1-40 at 5 and 2.5 us (~12 CPU min at e58b87f)
+      for variant in materials.particle_particle.mu=0 materials.particle_particle.e=0 noise.eps=0 \
+        solver.restitution_threshold=0.05; do
+        for ((seed = 1; seed <= 40; ++seed)); do for dt in 5e-6 2.5e-6; do
+          run rods_probes flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
+            --transient 0.3 --set beads.area_fraction=0 --set "$variant"; done; done; done ;;
     solver_starts)  # solver knobs at the default 2.5 us, independent starts paired by seed with
       # flock_dt_starts_first_order's default-solver runs (seeds 1-32; ~17 CPU min at e58b87f)
       for ((seed = 1; seed <= 32; ++seed)); do

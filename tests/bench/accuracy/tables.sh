@@ -272,3 +272,24 @@ if [[ -s $d/solver_starts.jsonl && -s $d/flock_dt_starts_first_order.jsonl ]]; t
     | "| default (max_sweeps 50, velocity_tolerance 1e-6 mm/s, position_sweeps 20) | \(length) | \(ms(.rod_along).m*1000|round/1000) | - | - | - | \(ms(.unresolved_per_step).m|sig2) | \(ms(.max_overlap_over_diameter).m|sig2) | \(ms(.mean_sweeps_per_step).m*100|round/100) | \(ms(.stage_fractions.solve).m*100|round) % / \(ms(.stage_fractions.projection).m*100|round) % | \(ms(.cpu_per_sim_s).m*100|round/100) |"
   ' "$d/flock_dt_starts_first_order.jsonl"
 fi
+if [[ -s $d/rods_probes.jsonl ]]; then
+  # (iv e) probes: the rods alone with one model setting changed; the 5 us - 2.5 us step of the rods'
+  # speed along the axis and of the share running tail first, against the defaults' (rods_starts_first_order).
+  echo
+  echo "### (iv e) What the rods' 5 us error depends on (rods alone, 5 against 2.5 us)"
+  echo
+  echo "| setting | starts per dt | speed along axis, 5 / 2.5 us (mm/s) | step (mm/s) | tail first, 5 / 2.5 us | step |"
+  echo "|---|---|---|---|---|---|"
+  jq -s -r '
+    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
+      | {m: $m, se: ((($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt), n: $n};
+    def row(name): (map(select(.dt == 5e-6))) as $a | (map(select((.dt - 2.5e-6)|fabs < 1e-12))) as $b
+      | ($a|ms(.rod_along)) as $va | ($b|ms(.rod_along)) as $vb
+      | ($a|ms(.rod_reversed_fraction*100)) as $ra | ($b|ms(.rod_reversed_fraction*100)) as $rb
+      | "| \(name) | \($va.n) / \($vb.n) | \($va.m*1000|round/1000) / \($vb.m*1000|round/1000) | \(($va.m-$vb.m)*1000|round/1000) +- \((($va.se*$va.se+$vb.se*$vb.se)|sqrt)*1000|round/1000) | \($ra.m*10|round/10) / \($rb.m*10|round/10) % | \(($ra.m-$rb.m)*10|round/10) +- \((($ra.se*$ra.se+$rb.se*$rb.se)|sqrt)*10|round/10) % |";
+    (.[0] | map(select(.sets|map(startswith("beads.area_fraction"))|any)) | row("defaults (rods_starts_first_order)")),
+    (.[1] | group_by(.sets|map(select(startswith("seed=") or startswith("beads.") | not))|join(","))[]
+      | row(.[0].sets|map(select(startswith("seed=") or startswith("beads.") | not))|join(", ")))
+  ' <(jq -s -c 'map(select(.dt == 5e-6 or ((.dt - 2.5e-6)|fabs < 1e-12)))' "$d/rods_starts_first_order.jsonl") \
+    <(jq -s -c '.' "$d/rods_probes.jsonl")
+fi
