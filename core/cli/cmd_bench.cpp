@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -81,14 +82,12 @@ long default_steps(const Model& m) {
 }
 
 nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& overrides,
-                       long warmup, long steps) {
+                       std::optional<long> warmup_steps, std::optional<long> timed_steps) {
   nlohmann::json scene = bench.scene;
   apply_overrides(scene, overrides);
   Simulator sim(build_model(scene, std::string("bench scene ") + bench.name));
-  if (warmup < 0)
-    warmup = default_steps(sim.model());
-  if (steps < 0)
-    steps = default_steps(sim.model());
+  const long warmup = warmup_steps.value_or(default_steps(sim.model()));
+  const long steps = timed_steps.value_or(default_steps(sim.model()));
   stir_beads(sim.mutable_state());
   for (long i = 0; i < warmup; ++i)
     sim.step();
@@ -128,7 +127,7 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
 
 int bench_main(int argc, char** argv) {
   std::string only;
-  long steps = -1, warmup = -1; // -1: 0.1 s of simulated time
+  std::optional<long> steps, warmup; // unset: 0.1 s of simulated time each
   std::vector<std::string> overrides;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -150,7 +149,7 @@ int bench_main(int argc, char** argv) {
       return 2;
     }
   }
-  if (steps == 0 || steps < -1 || warmup < -1)
+  if ((steps && *steps <= 0) || (warmup && *warmup < 0))
     return std::fputs("rodbead bench: --steps must be > 0 and --warmup >= 0\n", stderr), 2;
   bool ran = false;
   try {
