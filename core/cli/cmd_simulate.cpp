@@ -127,6 +127,8 @@ int simulate_main(int argc, char** argv) {
     std::fprintf(stderr, "rodbead simulate: %s\n", e.what());
     return 2;
   }
+  if (const std::string caveat = time_step_caveat(model); !caveat.empty())
+    std::fprintf(stderr, "rodbead simulate: note: %s\n", caveat.c_str());
   if (a.check)
     return print_model(model), 0;
   a.run.output = a.output;

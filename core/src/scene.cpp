@@ -582,6 +582,21 @@ Model load_scene(const std::string& path, const std::vector<std::string>& overri
   return build_model(scene, path);
 }
 
+std::string time_step_caveat(const Model& m) {
+  constexpr double kBedValidated = 2e-5; // s: the bead bed's largest measured step
+  const double us = m.dt * 1e6;
+  std::ostringstream out;
+  if (m.rod_count > 0 && m.dt > kRodStep * (1 + 1e-9)) {
+    out << "time.dt = " << us << " us is above the 2.5 us validated for rods (docs/ACCURACY.md "
+        << "(iv e)): at 5 us the rods' speed along their axis is ~8 % high, at 10 us most rods "
+        << "of the flock run tail first";
+  } else if (m.rod_count == 0 && m.bead_count > 0 && m.dt > kBedValidated * (1 + 1e-9)) {
+    out << "time.dt = " << us << " us is above the 20 us validated for beads (docs/ACCURACY.md "
+        << "(iii))";
+  }
+  return out.str();
+}
+
 std::string scene_schema_markdown() {
   std::ostringstream out;
   out << "| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";

@@ -461,6 +461,31 @@ TEST(SceneOverrides, LoadSceneAppliesOverrides) {
   std::filesystem::remove_all(dir);
 }
 
+// ---------------------------------------------------------------- the time step's caveat
+
+TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
+  // docs/ACCURACY.md validates rods up to 2.5 us and beads alone up to 20 us; above, the note
+  // names the step and the document, and at or below it says nothing.
+  auto caveat = [](const json& scene) { return time_step_caveat(build_model(scene, kSource)); };
+  const json rods = {{"rods", {{"count", 2}}}, {"beads", {{"count", 0}}}, {"box", {{"L", 4}}}};
+  const json beads = {{"rods", {{"count", 0}}}, {"beads", {{"count", 10}}}, {"box", {{"L", 4}}}};
+  auto with_dt = [](json scene, double dt) {
+    scene["time"] = {{"dt", dt}, {"duration", 0.01}, {"output_interval", 0.001}};
+    return scene;
+  };
+  EXPECT_EQ(caveat(rods), "");
+  EXPECT_EQ(caveat(with_dt(rods, 1.25e-6)), "");
+  for (double dt : {5e-6, 1e-5}) {
+    const std::string note = caveat(with_dt(rods, dt));
+    EXPECT_NE(note.find("time.dt = " + std::to_string(int(dt * 1e6)) + " us"), std::string::npos)
+        << note;
+    EXPECT_NE(note.find("docs/ACCURACY.md"), std::string::npos) << note;
+  }
+  EXPECT_EQ(caveat(beads), "");
+  EXPECT_EQ(caveat(with_dt(beads, 2e-5)), "");
+  EXPECT_NE(caveat(with_dt(beads, 5e-5)).find("20 us validated for beads"), std::string::npos);
+}
+
 // ---------------------------------------------------------------- the documentation
 
 TEST(SceneSchema, TableHasEveryKeyOnce) {

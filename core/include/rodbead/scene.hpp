@@ -26,6 +26,12 @@ Model build_model(const nlohmann::json& scene, const std::string& source);
 // Reads the file, applies the overrides and builds the Model.
 Model load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// Empty when the model's time step is within what docs/ACCURACY.md validates for what the scene
+// contains (rods: 2.5 us and below; beads alone: 20 us and below); otherwise a one-line caveat
+// naming the measured error, for `rodbead simulate` to print. Not an error: larger steps stay
+// physical (no energy gain, bounded overlaps) and the accuracy study itself runs them.
+std::string time_step_caveat(const Model& m);
+
 // The scene schema as Markdown rows (path, type, default, allowed range, unit, meaning):
 // docs/scene.md is generated from it, so the document cannot drift from the code.
 std::string scene_schema_markdown();

@@ -62,7 +62,7 @@ if (system("[ -s ".fs." ] && echo 1 || echo 0") eq "1") {
 if (has_data(fo_flock)) {
   vfo = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $2}' ".fo_flock))
   efo = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $3}' ".fo_flock))
-  starts = starts.", fo_flock u 8:($2 - vfo):(sqrt($3**2 + efo**2)) w yerrorbars pt 11 ps 1.5 lc rgb 'dark-green' t 'independent starts, first\\_order (default), 80-160 per dt, +-1 s.e.'"
+  starts = starts.", fo_flock u 8:($2 - vfo):(sqrt($3**2 + efo**2)) w yerrorbars pt 11 ps 1.5 lc rgb 'dark-green' t 'independent starts, first\\_order (default), 40-160 per dt, +-1 s.e.'"
 }
 plot dir.'/plot_flock_dt.dat' u 6:($2 - vf):(sqrt($3**2 + ef**2)) w yerrorbars pt 7 t "seed 1: 0.5 s after 0.3 s, +-1 s.e. (blocks)", \
      ''                       u 6:($2 - vf):(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \

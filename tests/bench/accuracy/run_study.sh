@@ -80,9 +80,10 @@ for section in "${sections[@]}"; do
           --set beads.area_fraction=0; done ;;
     flock_dt_starts_first_order)  # (iv e): the protocol of flock_dt_starts with the default
       # late_impacts = first_order: seeds 1-80 at 5, 2.5, 1.25 us, then 81-160 at 2.5 and 1.25 us
-      # (~50 CPU min at 3863f8f)
-      for ((seed = 1; seed <= 160; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6; do
+      # and seeds 1-40 at 20 and 10 us (~55 CPU min at 3863f8f)
+      for ((seed = 1; seed <= 160; ++seed)); do for dt in 2e-5 1e-5 5e-6 2.5e-6 1.25e-6; do
         ((seed > 80)) && [[ $dt == 5e-6 ]] && continue
+        ((seed > 40)) && [[ $dt == *e-5 ]] && continue
         run flock_dt_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3; done; done ;;
     rods_starts_first_order)  # (iv e): rods_starts with first_order: seeds 1-160 at 2.5 and
