@@ -7,6 +7,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 d=$here/data
 # sig2: a positive number to two significant digits (1.1e-4), prepended to the filters that use it
 SIG='def sig2: if . == 0 then "0" else (log10|floor) as $e | (. / pow(10;$e) * 10 | round / 10) as $m | "\($m)e\($e)" end; '
+# ms(f): mean, standard error and count of f over an array, prepended to the filters that use it
+MS='def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
+  | {m: $m, se: (if $n > 1 then (($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt else 0 end), n: $n}; '
 
 echo "### (i) Bouncing bead: impact times against the event-driven reference"
 echo
@@ -87,9 +90,7 @@ if [[ -s $d/flock_dt.jsonl && -s $d/flock_dt_seeds.jsonl ]]; then
   echo
   echo "| dt (us) | rod speed along axis, seeds 1 / 2 / 3 / 4 / 5 (mm/s) | mean (mm/s) | v - v(1.25 us), relative | bead <\|v_xy\|> (mm/s) | relative | unresolved per step | max overlap / d, min - max | CPU s per sim. s, mean |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  cat "$d/flock_dt.jsonl" "$d/flock_dt_seeds.jsonl" | jq -s -r "$SIG"'
-    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
-      | {m: $m, se: ((($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt)};
+  cat "$d/flock_dt.jsonl" "$d/flock_dt_seeds.jsonl" | jq -s -r "$SIG$MS"'
     group_by(.dt) | map({dt: .[0].dt, per: map(.rod_along*100|round/100|tostring)|join(" / "),
       a: ms(.rod_along), b: ms(.bead_vxy), u: (map(.unresolved_per_step)|add/length),
       o: "\(map(.max_overlap_over_diameter)|min|sig2) - \(map(.max_overlap_over_diameter)|max|sig2)",
@@ -150,9 +151,7 @@ independent_starts_tables() {
   # Mean and s.e. over the seeds per dt; differences to 1.25 us with the s.e. of
   # the difference of two independent means, sqrt(se^2 + se_ref^2), and a 95 % interval
   # diff +- t * se with Student's t at Welch's degrees of freedom (Cornish-Fisher expansion).
-  starts=$(jq -s -c '
-    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
-      | {m: $m, se: (if $n > 1 then (($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt else 0 end), n: $n};
+  starts=$(jq -s -c "$MS"'
     map(select(.summary|not)) | group_by(.dt) | map({dt: .[0].dt, n: length,
       seeds: (map(.seed)|sort|"\(first)-\(last)"),
       a: ms(.rod_along), r: ms(.rod_vxy), b: ms(.bead_vxy), u: ms(.unresolved_per_step),
@@ -250,9 +249,7 @@ if [[ -s $d/solver_starts.jsonl && -s $d/flock_dt_starts_first_order.jsonl ]]; t
   echo
   echo "| setting | starts | rod speed along axis (mm/s) | paired difference (mm/s) | bead <\|v_xy\|>, paired difference (mm/s) | tail first, paired difference | unresolved per step | max overlap / d (mean) | mean sweeps per step | solve / projection share | CPU s per sim. s |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
-  jq -s -r "$SIG"'
-    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
-      | {m: $m, se: (if $n > 1 then (($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt else 0 end)};
+  jq -s -r "$SIG$MS"'
     def pm(f; k): "\(f.m*k|round/k) +- \(f.se*k|round/k)";
     (map(select(.summary|not)) | group_by(.sets | map(select(startswith("seed=")|not)) | join(","))) as $groups
     | ($default | map(select((.dt - 2.5e-6)|fabs < 1e-12))
@@ -266,8 +263,7 @@ if [[ -s $d/solver_starts.jsonl && -s $d/flock_dt_starts_first_order.jsonl ]]; t
            fs: .stage_fractions.solve, fp: .stage_fractions.projection})) as $q
     | "| \($g[0].sets|map(select(startswith("solver.")))|join(", ")) | \($q|length) | \($q|ms(.a)|pm(.;1000)) | \($q|ms(.da)|pm(.;1000)) | \($q|ms(.db)|pm(.;1000)) | \($q|ms(.dr*100)|pm(.;10)) % | \($q|ms(.u).m|sig2) | \($q|ms(.o).m|sig2) | \($q|ms(.s).m*100|round/100) | \($q|ms(.fs).m*100|round) % / \($q|ms(.fp).m*100|round) % | \($q|ms(.c).m*100|round/100) |"
   ' --slurpfile default "$d/flock_dt_starts_first_order.jsonl" "$d/solver_starts.jsonl"
-  jq -s -r "$SIG"'
-    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m | {m: $m};
+  jq -s -r "$SIG$MS"'
     map(select(.dt != null and ((.dt - 2.5e-6)|fabs < 1e-12) and .seed <= 32 and (.sets|map(startswith("solver."))|any|not)))
     | "| default (max_sweeps 50, velocity_tolerance 1e-6 mm/s, position_sweeps 20) | \(length) | \(ms(.rod_along).m*1000|round/1000) | - | - | - | \(ms(.unresolved_per_step).m|sig2) | \(ms(.max_overlap_over_diameter).m|sig2) | \(ms(.mean_sweeps_per_step).m*100|round/100) | \(ms(.stage_fractions.solve).m*100|round) % / \(ms(.stage_fractions.projection).m*100|round) % | \(ms(.cpu_per_sim_s).m*100|round/100) |"
   ' "$d/flock_dt_starts_first_order.jsonl"
@@ -280,9 +276,7 @@ if [[ -s $d/rods_probes.jsonl ]]; then
   echo
   echo "| setting | starts per dt | speed along axis, 5 / 2.5 us (mm/s) | step (mm/s) | tail first, 5 / 2.5 us | step |"
   echo "|---|---|---|---|---|---|"
-  jq -s -r '
-    def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
-      | {m: $m, se: ((($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt), n: $n};
+  jq -s -r "$MS"'
     def row(name): (map(select(.dt == 5e-6))) as $a | (map(select((.dt - 2.5e-6)|fabs < 1e-12))) as $b
       | ($a|ms(.rod_along)) as $va | ($b|ms(.rod_along)) as $vb
       | ($a|ms(.rod_reversed_fraction*100)) as $ra | ($b|ms(.rod_reversed_fraction*100)) as $rb
