@@ -13,11 +13,16 @@ using nlohmann::json;
 
 namespace {
 
+// 10 ms at 5 us (the step the counts below were read at), a frame every 1 ms.
+json short_run() {
+  return {{"dt", 5e-6}, {"duration", 0.01}, {"output_interval", 0.001}};
+}
+
 json scene(int rods, int beads) {
   return {{"box", {{"L", 4}}},
           {"rods", {{"count", rods}}},
           {"beads", {{"count", beads}}},
-          {"time", {{"dt", 5e-6}, {"duration", 0.01}, {"output_interval", 0.001}}}};
+          {"time", short_run()}};
 }
 
 json with(json s, const json& patch) {
@@ -164,7 +169,7 @@ json disk_scene(double phi_r, double phi_b) {
           {"boundary", {{"type", "circle"}}},
           {"rods", {{"area_fraction", phi_r}}},
           {"beads", {{"area_fraction", phi_b}}},
-          {"time", {{"dt", 5e-6}, {"duration", 0.01}, {"output_interval", 0.001}}}};
+          {"time", short_run()}};
 }
 
 } // namespace
@@ -197,7 +202,7 @@ TEST(Cost, NothingEntersTheAnnulusCoreOrLeavesIt) {
                   {"boundary", {{"type", "annulus"}, {"inner_diameter", 4.0}}},
                   {"rods", {{"area_fraction", 0.05}}},
                   {"beads", {{"area_fraction", 0.10}}},
-                  {"time", {{"dt", 5e-6}, {"duration", 0.01}, {"output_interval", 0.001}}}};
+                  {"time", short_run()}};
   const Model m = build_model(s, "annulus");
   ASSERT_GT(m.rod_count, 0u);
   const Reach start = reach(m, make_initial_state(m));
