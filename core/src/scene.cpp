@@ -493,7 +493,7 @@ constexpr double kThresholdStep = 5e-6; // s
 
 void set_stepping(Model& m, const json& scene, const std::string& source) {
   const json::json_pointer dt("/time/dt");
-  m.dt = scene.contains(dt) ? num(scene, "/time/dt") : m.rod_count ? kRodStep : kBeadStep;
+  m.dt = scene.contains(dt) ? scene.at(dt).get<double>() : m.rod_count ? kRodStep : kBeadStep;
   m.scene[dt] = m.dt;
   m.duration = num(scene, "/time/duration");
   m.output_interval = num(scene, "/time/output_interval");
@@ -584,16 +584,18 @@ Model load_scene(const std::string& path, const std::vector<std::string>& overri
 
 std::string time_step_caveat(const Model& m) {
   constexpr double kBedValidated = 2e-5; // s: the bead bed's largest measured step
-  const double us = m.dt * 1e6;
+  const bool rods = m.rod_count > 0;
+  if (!rods && m.bead_count == 0)
+    return "";
+  const double validated = rods ? kRodStep : kBedValidated;
+  if (m.dt <= validated * (1 + 1e-9))
+    return "";
   std::ostringstream out;
-  if (m.rod_count > 0 && m.dt > kRodStep * (1 + 1e-9)) {
-    out << "time.dt = " << us << " us is above the 2.5 us validated for rods (docs/ACCURACY.md "
-        << "(iv e)): at 5 us the rods' speed along their axis is ~8 % high, at 10 us most rods "
-        << "of the flock run tail first";
-  } else if (m.rod_count == 0 && m.bead_count > 0 && m.dt > kBedValidated * (1 + 1e-9)) {
-    out << "time.dt = " << us << " us is above the 20 us validated for beads (docs/ACCURACY.md "
-        << "(iii))";
-  }
+  out << "time.dt = " << m.dt * 1e6 << " us is above the " << validated * 1e6
+      << " us validated for "
+      << (rods ? "rods (docs/ACCURACY.md (iv e)): at 5 us the rods' speed along their axis is ~8 % "
+                 "high, at 10 us most rods of the flock run tail first"
+               : "beads (docs/ACCURACY.md (iii))");
   return out.str();
 }
 
