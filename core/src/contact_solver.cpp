@@ -145,9 +145,6 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   c.k = k;
   c.kn = k * c.n;
   c.normal_mass_inv = c.n.dot(c.kn);
-  Eigen::Matrix<double, 3, 2> t;
-  t << c.t1, c.t2;
-  c.tangent_mass = (t.transpose() * k * t).inverse();
   c.mu = contact.material.mu;
   c.wall_velocity = wall_v;
   c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
@@ -161,6 +158,17 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   c.restitution_target =
       c.approach_speed > m.restitution_threshold ? contact.material.e * c.approach_speed : 0;
   return c;
+}
+
+// The tangential effective mass (T^T K T)^-1 that Gauss-Seidel needs, computed the first time a
+// sweep visits the contact: a contact alone in its island is solved exactly without it.
+void prepare_for_sweeps(ContactConstraint& c) {
+  if (c.tangent_mass_known)
+    return;
+  Eigen::Matrix<double, 3, 2> t;
+  t << c.t1, c.t2;
+  c.tangent_mass = (t.transpose() * c.k * t).inverse();
+  c.tangent_mass_known = true;
 }
 
 // One Gauss-Seidel update of one contact: the normal impulse of the current phase towards its
@@ -297,6 +305,8 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
   if (end - begin == 1 &&
       solve_lone_contact(ws, ws.constraints[ws.island_order[begin]], restitution))
     return 1;
+  for (std::size_t i = begin; i < end; ++i)
+    prepare_for_sweeps(ws.constraints[ws.island_order[i]]);
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
     double change = 0;
     // Symmetric Gauss-Seidel: alternate the direction of the sweep, so that the order in which
@@ -329,14 +339,19 @@ int run_sweeps(const Model& m, SolverWorkspace& ws, bool restitution) {
   return most;
 }
 
-// Constraint indices grouped by island, in contact order within each island (deterministic).
+// Constraint indices grouped by island (in the order of the islands' roots), in contact order
+// within each island: a counting sort, stable, into the workspace's arrays (no allocation).
 void order_by_island(SolverWorkspace& ws) {
+  std::vector<int>& start = ws.island_start;
+  start.assign(ws.bodies.size() + 1, 0);
+  for (const ContactConstraint& c : ws.constraints)
+    ++start[std::size_t(ws.bodies[c.a].island) + 1];
+  for (std::size_t i = 1; i < start.size(); ++i)
+    start[i] += start[i - 1];
   ws.island_order.resize(ws.constraints.size());
   for (std::size_t i = 0; i < ws.constraints.size(); ++i)
-    ws.island_order[i] = int(i);
-  std::stable_sort(ws.island_order.begin(), ws.island_order.end(), [&](int x, int y) {
-    return ws.bodies[ws.constraints[x].a].island < ws.bodies[ws.constraints[y].a].island;
-  });
+    ws.island_order[std::size_t(start[std::size_t(ws.bodies[ws.constraints[i].a].island)]++)] =
+        int(i);
 }
 
 double kinetic_energy(const SolverBody& b, const Vec3& v, const Vec3& w, double wall_v) {
@@ -559,9 +574,10 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
   }
   const bool any_impact = std::any_of(ws.constraints.begin(), ws.constraints.end(),
                                       [](const auto& c) { return c.restitution_target > 0; });
-  if (any_impact)
+  if (any_impact) { // without one, phase 2 changed nothing and there is no energy to guard
     report.sweeps += run_sweeps(m, ws, true);
-  report.energy_clamps = guard_energy(ws, wall_v);
+    report.energy_clamps = guard_energy(ws, wall_v);
+  }
   report.coulomb_fallbacks = ws.lone_fallbacks;
   ws.lone_fallbacks = 0;
 

@@ -29,7 +29,8 @@ struct ContactConstraint {
   Mat3 k;                       // relative-velocity change per unit impulse
   Vec3 kn;                      // K n
   double normal_mass_inv;       // k_n = n^T K n
-  Eigen::Matrix2d tangent_mass; // (T^T K T)^-1
+  Eigen::Matrix2d tangent_mass; // (T^T K T)^-1, for Gauss-Seidel only (prepare_for_sweeps)
+  bool tangent_mass_known = false;
   double mu, approach_speed, restitution_target;
   double wall_velocity = 0; // the walls' vertical velocity this contact sees (wall_impact)
   double impact_tau = 0;    // s, how long ago a late-found wall impact happened (wall_impact)
@@ -46,6 +47,7 @@ struct SolverWorkspace {
   std::vector<int> local_index;               // global body id -> solver body, -1 when absent
   std::vector<int> island_parent;
   std::vector<int> island_order; // constraint indices grouped by island
+  std::vector<int> island_start; // scratch of the grouping: each island's first slot
   std::vector<double> island_energy_before, island_a, island_b, island_energy_compressed;
   std::uint64_t lone_fallbacks = 0; // phases of lone contacts left to Gauss-Seidel, this solve
 };

@@ -15,7 +15,12 @@ namespace rodbead {
 
 class TimingWheel {
 public:
-  static constexpr std::int64_t kSlots = 256;          // a power of two
+  // A power of two. Every item is tested at least once per kHorizon steps, so a short horizon
+  // costs (items / kHorizon) tests per step whatever the bounds say: at 2.5 us with 256 slots
+  // that was about half of the flock's pair tests (97 per step; 67 with 1024 slots). A longer
+  // horizon also widens the riders' allowance (gravity over the horizon, neighbour_list.hpp):
+  // 4096 slots gave no fewer tests than 1024 (68 per step).
+  static constexpr std::int64_t kSlots = 1024;
   static constexpr std::int64_t kHorizon = kSlots - 1; // longest wait, in steps
   static constexpr std::int64_t kFine = 16, kCoarse = 8;
   static constexpr std::size_t kAhead = 8; // entries prefetched ahead in for_due
