@@ -172,12 +172,14 @@ void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const
 void test_rod_plates(const Model& m, const Spheres& s, const WallBounds& w,
                      std::vector<Contact>& out) {
   const double lid_z = m.lid ? w.lid_z : std::numeric_limits<double>::infinity();
+  const double* offset = s.rod_extremes.signed_offset.data();
+  const double* radius = s.rod_extremes.radius.data();
+  const std::size_t extremes = s.rod_extremes.radius.size();
   for (std::size_t rod = 0; rod < s.rod_count; ++rod) {
     const double z = s.rod_position[rod].z(), a_z = s.rod_axis[rod].z();
-    const double* radius = &s.rod_radius[rod * s.per_rod];
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-    for (const std::int32_t k : s.rod_extremes) {
-      const double height = z + s.rod_signed_offset[std::size_t(k)] * a_z; // as rod_sphere_centre
+    for (std::size_t k = 0; k < extremes; ++k) {
+      const double height = z + offset[k] * a_z; // as rod_sphere_centre
       lowest = std::min(lowest, height - radius[k]);
       highest = std::max(highest, height + radius[k]);
     }

@@ -12,6 +12,28 @@
 #include "bodies.hpp"
 
 namespace rodbead {
+namespace {
+
+// sin x and the versine 1 - cos x of a step's rotation angle x >= 0. A step turns a rod by
+// |omega| dt, about 1e-4 rad at 40 rad/s and 2.5 us: there the Taylor series to x^7 and x^8 are
+// exact to round-off (the first terms left out are below 3e-22 of the sum for x < 0.01) and
+// cost less than a library call, and the versine keeps its full precision where 1 - cos x
+// cancels to about 1e-8 relative. Larger angles use 2 sin^2(x/2) for the versine, for the same
+// reason.
+struct Turn {
+  double sine, versine;
+};
+Turn turn(double x) {
+  if (x < 0.01) {
+    const double x2 = x * x;
+    return {x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42))),
+            x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)))};
+  }
+  const double half = std::sin(0.5 * x);
+  return {std::sin(x), 2 * half * half};
+}
+
+} // namespace
 
 void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& flights) {
   const double fall = 0.5 * m.gravity * dt * dt, dv = m.gravity * dt;
@@ -32,9 +54,9 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
       const Vec3 L = rod_angular_momentum(ip, ia, w, a);
       f.momentum = L.norm();
       f.unit_momentum = f.momentum > 0 ? Vec3(L * (1 / f.momentum)) : Vec3(Vec3::Zero());
-      const double angle = f.momentum * rate;
-      f.sine = std::sin(angle);
-      f.versine = 1 - std::cos(angle);
+      const Turn t = turn(f.momentum * rate);
+      f.sine = t.sine;
+      f.versine = t.versine;
       f.known = true;
     }
     if (f.momentum == 0)

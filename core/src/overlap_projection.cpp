@@ -5,14 +5,17 @@
 // with the correction d = -gap / w applied as a translation m^-1 d n and a rotation
 // I^-1 (r x n) d of each body. Only positions move, so kinetic energy is unchanged; the
 // potential energy gained is m g times the overlap removed, of order g dt^2 per step.
-// Sweeps run until every overlap is below 1e-10 mm or the cap (solver.position_sweeps): first
-// Jacobi sweeps (every correction from the same configuration, each body moved by the mean of
-// its own), for up to half the cap, then Gauss-Seidel sweeps of alternating direction. Why both:
-// a sequential pass over a rod's simultaneous plate contacts tilts it towards the end visited
-// first, and that tilt, repeated every step, made a fore-aft symmetric rod creep along its axis
-// at 0.1-0.2 mm/s; Jacobi sweeps are free of order, but the mean under-corrects a body with
-// several independent overlaps (a rod against a wall and a bead). The Gauss-Seidel sweeps then
-// finish what is left, which is small, so their bias is too.
+// Sweeps run until every overlap is below 1e-10 mm or the cap (solver.position_sweeps). In an
+// island with a rod: first Jacobi sweeps (every correction from the same configuration, each
+// body moved by the mean of its own), for up to half the cap, then Gauss-Seidel sweeps of
+// alternating direction. Why both: a sequential pass over a rod's simultaneous plate contacts
+// tilts it towards the end visited first, and that tilt, repeated every step, made a fore-aft
+// symmetric rod creep along its axis at 0.1-0.2 mm/s; Jacobi sweeps are free of order, but the
+// mean under-corrects a body with several independent overlaps (a rod against a wall and a
+// bead). The Gauss-Seidel sweeps then finish what is left, which is small, so their bias is too.
+// An island of beads alone has no orientation to tilt: it takes Gauss-Seidel sweeps from the
+// start. (Jacobi's mean halves a bead's two overlaps per sweep: a bead on a plate touching a
+// neighbour took about 12 sweeps to reach 1e-10 mm where Gauss-Seidel takes 1 or 2.)
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -276,7 +279,10 @@ double project_overlaps(const Model& m, State& s, const std::vector<Contact>& co
   for (const Island& island : group_islands(contacts, order, ws)) {
     bool moved = true;
     int sweep = 0;
-    for (; sweep < sweeps / 2 && moved; ++sweep)
+    const int* body = ws.island_bodies.data() + island.first_body;
+    const bool has_rod = std::any_of(body, body + island.body_count,
+                                     [&](int slot) { return is_rod(m, ws.bodies[slot]); });
+    for (; has_rod && sweep < sweeps / 2 && moved; ++sweep)
       moved = jacobi_sweep(m, s, contacts, island, base_z, lid_z, ws);
     for (; sweep < sweeps && moved; ++sweep)
       moved = gauss_seidel_sweep(m, s, contacts, island, base_z, lid_z, sweep % 2 == 0, ws);

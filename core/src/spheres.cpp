@@ -23,11 +23,13 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
   spheres.rod_signed_offset.assign(model.rod.offset.begin(), model.rod.offset.begin() + per_rod);
   for (std::size_t k = 0; k < per_rod; ++k)
     spheres.rod_offset[k] = std::abs(model.rod.offset[k]);
-  spheres.rod_extremes.clear();
+  spheres.rod_extremes = {};
   for (std::size_t k = 0; k < per_rod; ++k)
     if (k == 0 || k + 1 == per_rod || model.rod.radius[k] != model.rod.radius[k - 1] ||
-        model.rod.radius[k] != model.rod.radius[k + 1])
-      spheres.rod_extremes.push_back(std::int32_t(k));
+        model.rod.radius[k] != model.rod.radius[k + 1]) {
+      spheres.rod_extremes.signed_offset.push_back(model.rod.offset[k]);
+      spheres.rod_extremes.radius.push_back(model.rod.radius[k]);
+    }
   spheres.rod_reach = 0;
   for (double offset : spheres.rod_offset)
     spheres.rod_reach = std::max(spheres.rod_reach, offset);

@@ -49,8 +49,11 @@ struct Spheres {
   std::vector<double> rod_offset;        // |s_k| of each of the K spheres (mm)
   std::vector<double> rod_signed_offset; // s_k of each of the K spheres (mm)
   // The spheres k of a rod that can be its lowest or highest (the ends of each run of equal
-  // radii: along a run, the height of a sphere's bottom or top is linear in k).
-  std::vector<std::int32_t> rod_extremes;
+  // radii: along a run, the height of a sphere's bottom or top is linear in k), as their offsets
+  // s_k and radii side by side: the plate test reads them for every rod at every step.
+  struct RodExtremes {
+    std::vector<double> signed_offset, radius;
+  } rod_extremes;
   double rod_reach = 0;                  // the largest |s_k| (mm)
   const Vec3* bead_position = nullptr;   // the State's bead positions at their anchors
   const Vec3* bead_velocity = nullptr;   // and velocities (set by update_spheres)
