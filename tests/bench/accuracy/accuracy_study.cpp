@@ -20,7 +20,9 @@
 //       independent realisations: per seed S, the whole run (random start, T0 s of transient,
 //       T s measured) under the scene seed S (initial condition and plate noise) and the given
 //       settings; one line per seed, then (for two or more seeds) a summary line with the mean and
-//       the standard error over the seeds.
+//       the standard error over the seeds. With --block B (s) the rods' speed along the axis and
+//       their share tail first are also given per block of B s of the measured window
+//       (rod_along_blocks, rod_reversed_blocks): how they evolve in time.
 //   accuracy_study kick --dt DT --seeds A:B --kick-type T --kick D [--kicks K] [--transient T0]
 //       the single rod of `rod` (18 mm box) knocked off its bouncing cycle: after T0 s, K times
 //       per seed, a kick of size D of type T (along: D mm/s off its speed along the axis; vz: D
@@ -67,6 +69,7 @@ struct Args {
   std::string command;
   double dt = 5e-6, seconds = 1, transient = 0, kick = 10, sample = 1e-3, eps = 0.015;
   double max_lag = 0; // tau: cap on the fitted lags (s); 0 = a quarter of the run
+  double block = 0;   // flock: length of the blocks of the time series (s); 0 = none
   std::uint64_t seed_first = 1, seed_last = 8;
   std::string kick_type = "tilt"; // kick
   int kicks = 30;                 // kick: per seed
@@ -107,6 +110,8 @@ Args parse(int argc, char** argv) {
       a.eps = std::stod(v);
     else if (k == "--max-lag")
       a.max_lag = std::stod(v);
+    else if (k == "--block")
+      a.block = std::stod(v);
     else if (k == "--set")
       a.sets.push_back(v);
     else if (k == "--variant")
@@ -555,6 +560,10 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
   const std::int64_t total = steps_for(a.seconds, a.dt);
   const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
   std::vector<double> beads, rods, along, reversed;
+  // Per block of the time series: the samples' sums of along and reversed, and their count.
+  const std::int64_t per_block = a.block > 0 ? steps_for(a.block, a.dt) : total;
+  const std::size_t blocks = std::size_t((total + per_block - 1) / per_block);
+  std::vector<double> along_sum(blocks, 0.0), reversed_sum(blocks, 0.0), samples(blocks, 0.0);
   std::uint64_t unresolved = 0, steps = 0, clamps = 0, contacts = 0;
   double overlap = 0;
   const std::uint64_t sweeps0 = sim.state().work.solver_sweeps;
@@ -578,6 +587,8 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
     }
     along.push_back(u);
     reversed.push_back(tail_first);
+    const std::size_t block = std::size_t(i / per_block);
+    along_sum[block] += u, reversed_sum[block] += tail_first, samples[block] += 1;
     const Diagnostics& d = sim.state().diagnostics;
     unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
     contacts += d.contact_steps;
@@ -596,7 +607,7 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
                        {"solve", (t1.solve - times0.solve) / stage_total},
                        {"noise", (t1.noise - times0.noise) / stage_total},
                        {"projection", (t1.projection - times0.projection) / stage_total}};
-  return {
+  json out = {
       {"dt", a.dt},
       {"stage_fractions", stages},
       {"sets", sets},
@@ -624,6 +635,17 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
       {"max_overlap_over_diameter", overlap},
       {"cpu_per_sim_s", clock.cpu / simulated},
       {"wall_per_sim_s", clock.wall / simulated}};
+  if (a.block > 0) {
+    json block_along = json::array(), block_reversed = json::array();
+    for (std::size_t b = 0; b < blocks; ++b) {
+      block_along.push_back(along_sum[b] / samples[b]);
+      block_reversed.push_back(reversed_sum[b] / samples[b]);
+    }
+    out["block"] = a.block;
+    out["rod_along_blocks"] = block_along;
+    out["rod_reversed_blocks"] = block_reversed;
+  }
+  return out;
 }
 
 // --independent: per seed, the whole run (start, transient, measurement) under the scene seed.

@@ -7,8 +7,9 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes kick flock_solver tau tau_dt (default: all but flock_dt_starts*,
-# rods_starts*, solver_starts, rods_probes and kick, which are run by name).
+# solver_starts rods_probes rods_long kick flock_solver tau tau_dt (default: all but
+# flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long and kick, which are run by
+# name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -92,6 +93,11 @@ for section in "${sections[@]}"; do
         { ((seed > 40)) && [[ $dt == 5e-6 ]]; } || { ((seed > 20)) && [[ $dt == *e-7 ]]; } && continue
         run rods_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3 --set beads.area_fraction=0; done; done ;;
+    rods_long)  # (iv f): the rods alone over a later window, 1-3 s after a random start, at 5 and
+      # 2.5 us, seeds 1-24 seed-major (~55 CPU min at dbc75b4; the data in the tree stop earlier)
+      for ((seed = 1; seed <= 24; ++seed)); do for dt in 5e-6 2.5e-6; do
+        run rods_long flock --independent --dt "$dt" --seeds $seed:$seed --seconds 3 --transient 1 \
+          --set beads.area_fraction=0; done; done ;;
     rods_probes)  # (iv e): what the 5 us error of the rods alone depends on; one model setting
       # changed per variant, seeds 1-40 at 5 and 2.5 us (~12 CPU min at e58b87f)
       for variant in materials.particle_particle.mu=0 materials.particle_particle.e=0 noise.eps=0 \
