@@ -14,8 +14,9 @@
 // mean under-corrects a body with several independent overlaps (a rod against a wall and a
 // bead). The Gauss-Seidel sweeps then finish what is left, which is small, so their bias is too.
 // An island of beads alone has no orientation to tilt: it takes Gauss-Seidel sweeps from the
-// start. (Jacobi's mean halves a bead's two overlaps per sweep: a bead on a plate touching a
-// neighbour took about 12 sweeps to reach 1e-10 mm where Gauss-Seidel takes 1 or 2.)
+// start: in the flock (2.5 us) its islands took 10.8 sweeps on average, the last one finding
+// nothing to move, with Jacobi's first and take 4.8 without (Jacobi's mean under-corrects a bead
+// with two overlaps, a plate and a neighbour, by half at each sweep).
 #include <algorithm>
 #include <cmath>
 #include <numeric>
