@@ -7,9 +7,9 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes rods_long kick flock_solver tau tau_dt (default: all but
-# flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long and kick, which are run by
-# name).
+# solver_starts rods_probes rods_long late kick flock_solver tau tau_dt (default: all but
+# flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late and kick, which are
+# run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -98,6 +98,17 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 24; ++seed)); do for dt in 5e-6 2.5e-6; do
         run rods_long flock --independent --dt "$dt" --seeds $seed:$seed --seconds 3 --transient 1 \
           --set beads.area_fraction=0; done; done ;;
+    late)  # (iv f): 8 s from a random start in 0.5 s blocks (accuracy_study flock --block): the
+      # rods alone, seeds 1-8 at 5, 2.5, 1.25 us and 1-4 at 0.625 us, and the mixture, seeds 1-4
+      # at 2.5 and 1.25 us (~75 CPU min at d96ae6c); data late_rods.jsonl, late_mixture.jsonl
+      rm -f "$data/late_rods.jsonl" "$data/late_mixture.jsonl"
+      for ((seed = 1; seed <= 8; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7; do
+        ((seed > 4)) && [[ $dt == 6.25e-7 ]] && continue
+        run late_rods flock --independent --dt "$dt" --seeds $seed:$seed --seconds 8 --transient 0 \
+          --block 0.5 --set beads.area_fraction=0; done; done
+      for ((seed = 1; seed <= 4; ++seed)); do for dt in 2.5e-6 1.25e-6; do
+        run late_mixture flock --independent --dt "$dt" --seeds $seed:$seed --seconds 8 \
+          --transient 0 --block 0.5; done; done ;;
     rods_probes)  # (iv e): what the 5 us error of the rods alone depends on; one model setting
       # changed per variant, seeds 1-40 at 5 and 2.5 us (~12 CPU min at e58b87f)
       for variant in materials.particle_particle.mu=0 materials.particle_particle.e=0 noise.eps=0 \

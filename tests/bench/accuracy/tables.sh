@@ -287,3 +287,27 @@ if [[ -s $d/rods_probes.jsonl ]]; then
   ' <(jq -s -c 'map(select(.dt == 5e-6 or ((.dt - 2.5e-6)|fabs < 1e-12)))' "$d/rods_starts_first_order.jsonl") \
     <(jq -s -c '.' "$d/rods_probes.jsonl")
 fi
+# (iv f) late times: from a random start, per dt the mean over seeds (+- s.e.) of the share of rods
+# running tail first and of their speed along the axis in 1 s blocks (two 0.5 s blocks of
+# accuracy_study flock --block); late_tables HEADING FILE
+late_tables() {
+  local heading=$1 input=$2
+  echo
+  echo "### $heading"
+  echo
+  echo "| dt (us) | starts | quantity | 0-1 s | 1-2 s | 2-3 s | 3-4 s | 4-5 s | 5-6 s | 6-7 s | 7-8 s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  jq -s -r "$MS"'
+    def pm(s; k): "\(s.m*k|round/k) +- \(s.se*k|round/k)";
+    group_by(.dt) | sort_by(-.[0].dt) | .[] | . as $g
+    | ([range(0; ($g[0].rod_reversed_blocks|length)/2)]) as $blocks
+    | "| \($g[0].dt*1e6) | \($g|length) | tail first (%) | "
+        + ($blocks | map(. as $k | $g | ms((.rod_reversed_blocks[2*$k] + .rod_reversed_blocks[2*$k+1]) * 50) | pm(.; 1)) | join(" | ")) + " |",
+      "| \($g[0].dt*1e6) | \($g|length) | along axis (mm/s) | "
+        + ($blocks | map(. as $k | $g | ms((.rod_along_blocks[2*$k] + .rod_along_blocks[2*$k+1]) / 2) | pm(.; 100)) | join(" | ")) + " |"
+  ' "$input"
+}
+[[ ! -s $d/late_rods.jsonl ]] ||
+  late_tables "(iv f) The rods alone over 8 s from a random start (first_order)" "$d/late_rods.jsonl"
+[[ ! -s $d/late_mixture.jsonl ]] ||
+  late_tables "(iv f) The mixture's rods over 8 s from a random start (first_order)" "$d/late_mixture.jsonl"
