@@ -588,14 +588,22 @@ std::string time_step_caveat(const Model& m) {
   if (!rods && m.bead_count == 0)
     return "";
   const double validated = rods ? kRodStep : kBedValidated;
-  if (m.dt <= validated * (1 + 1e-9))
-    return "";
+  // s: how long after a random start the rods' step is validated (docs/ACCURACY.md (iv f))
+  constexpr double kRodsValidatedDuration = 1.0;
+  const double duration = double(m.total_frames * m.steps_per_frame) * m.dt;
   std::ostringstream out;
-  out << "time.dt = " << m.dt * 1e6 << " us is above the " << validated * 1e6
-      << " us validated for "
-      << (rods ? "rods (docs/ACCURACY.md (iv e)): at 5 us the rods' speed along their axis is ~8 % "
-                 "high, at 10 us most rods of the flock run tail first"
-               : "beads (docs/ACCURACY.md (iii))");
+  if (m.dt > validated * (1 + 1e-9))
+    out << "time.dt = " << m.dt * 1e6 << " us is above the " << validated * 1e6
+        << " us validated for "
+        << (rods ? "rods (docs/ACCURACY.md (iv e)): at 5 us the rods' speed along their axis is ~8 "
+                   "% "
+                   "high, at 10 us most rods of the flock run tail first"
+                 : "beads (docs/ACCURACY.md (iii))");
+  if (m.rod_count > 1 && duration > kRodsValidatedDuration * (1 + 1e-9))
+    out << (out.tellp() > 0 ? "; " : "") << "a run of " << duration
+        << " s with rods is longer than the first second, beyond which the share of rods running "
+           "tail first grows at every step measured (faster the smaller the step) and no step is "
+           "validated (docs/ACCURACY.md (iv f))";
   return out.str();
 }
 

@@ -486,6 +486,26 @@ TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
   EXPECT_NE(caveat(with_dt(beads, 5e-5)).find("20 us validated for beads"), std::string::npos);
 }
 
+TEST(SceneTimeStep, CaveatForRodsBeyondTheFirstSecond) {
+  // (iv f): the rods' step is validated over the first second after a random start only; a
+  // longer run with rods gets a note (a lone rod does not: its cycle is converged, (ii)).
+  auto caveat = [](const json& scene) { return time_step_caveat(build_model(scene, kSource)); };
+  auto lasting = [](int rods, double seconds, double dt) {
+    return json{{"rods", {{"count", rods}}},
+                {"beads", {{"count", 0}}},
+                {"box", {{"L", 4}}},
+                {"time", {{"dt", dt}, {"duration", seconds}, {"output_interval", 0.5}}}};
+  };
+  EXPECT_EQ(caveat(lasting(2, 1.0, 2.5e-6)), "");
+  const std::string note = caveat(lasting(2, 2.0, 2.5e-6));
+  EXPECT_NE(note.find("a run of 2 s with rods"), std::string::npos) << note;
+  EXPECT_NE(note.find("docs/ACCURACY.md (iv f)"), std::string::npos) << note;
+  EXPECT_EQ(caveat(lasting(1, 50.0, 2.5e-6)), "");
+  const std::string both = caveat(lasting(2, 2.0, 5e-6));
+  EXPECT_NE(both.find("time.dt = 5 us"), std::string::npos) << both;
+  EXPECT_NE(both.find("; a run of 2 s"), std::string::npos) << both;
+}
+
 // ---------------------------------------------------------------- the documentation
 
 TEST(SceneSchema, TableHasEveryKeyOnce) {
