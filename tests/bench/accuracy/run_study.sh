@@ -7,9 +7,9 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes rods_long late kick flock_solver tau tau_dt (default: all but
-# flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late and kick, which are
-# run by name).
+# solver_starts rods_probes rods_long late late_variants kick flock_solver tau tau_dt (default:
+# all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
+# which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -109,6 +109,15 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 4; ++seed)); do for dt in 2.5e-6 1.25e-6; do
         run late_mixture flock --independent --dt "$dt" --seeds $seed:$seed --seconds 8 \
           --transient 0 --block 0.5; done; done ;;
+    late_variants)  # (iv f): the late takeover with one setting changed (rods alone, 2.5 us,
+      # seeds 1-4), then diluted to Phi_r = 0.03 in an L = 28 box at 2.5 and 1.25 us (~25 CPU min)
+      for variant in materials.rod_plate.e=0.3 noise.eps=0; do for ((seed = 1; seed <= 4; ++seed)); do
+        run late_variants flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 8 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set "$variant"; done; done
+      for ((seed = 1; seed <= 4; ++seed)); do for dt in 2.5e-6 1.25e-6; do
+        run late_variants flock --independent --dt "$dt" --seeds $seed:$seed --seconds 8 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set rods.area_fraction=0.03 \
+          --set box.L=28; done; done ;;
     rods_probes)  # (iv e): what the 5 us error of the rods alone depends on; one model setting
       # changed per variant, seeds 1-40 at 5 and 2.5 us (~12 CPU min at e58b87f)
       for variant in materials.particle_particle.mu=0 materials.particle_particle.e=0 noise.eps=0 \
