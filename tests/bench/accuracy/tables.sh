@@ -10,6 +10,8 @@ SIG='def sig2: if . == 0 then "0" else (log10|floor) as $e | (. / pow(10;$e) * 1
 # ms(f): mean, standard error and count of f over an array, prepended to the filters that use it
 MS='def ms(f): map(f) as $x | ($x|length) as $n | ($x|add/$n) as $m
   | {m: $m, se: (if $n > 1 then (($x|map((. - $m)*(. - $m))|add)/($n-1)/$n)|sqrt else 0 end), n: $n}; '
+# pm(s; k): an ms result as "mean +- s.e." rounded to 1/k
+PM='def pm(s; k): "\(s.m*k|round/k) +- \(s.se*k|round/k)"; '
 
 echo "### (i) Bouncing bead: impact times against the event-driven reference"
 echo
@@ -249,8 +251,7 @@ if [[ -s $d/solver_starts.jsonl && -s $d/flock_dt_starts_first_order.jsonl ]]; t
   echo
   echo "| setting | starts | rod speed along axis (mm/s) | paired difference (mm/s) | bead <\|v_xy\|>, paired difference (mm/s) | tail first, paired difference | unresolved per step | max overlap / d (mean) | mean sweeps per step | solve / projection share | CPU s per sim. s |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
-  jq -s -r "$SIG$MS"'
-    def pm(f; k): "\(f.m*k|round/k) +- \(f.se*k|round/k)";
+  jq -s -r "$SIG$MS$PM"'
     (map(select(.summary|not)) | group_by(.sets | map(select(startswith("seed=")|not)) | join(","))) as $groups
     | ($default | map(select((.dt - 2.5e-6)|fabs < 1e-12))
        | map({key: (.seed|tostring), value: .}) | from_entries) as $ref
@@ -297,8 +298,7 @@ late_tables() {
   echo
   echo "| dt (us) | starts | quantity | 0-1 s | 1-2 s | 2-3 s | 3-4 s | 4-5 s | 5-6 s | 6-7 s | 7-8 s |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
-  jq -s -r "$MS"'
-    def pm(s; k): "\(s.m*k|round/k) +- \(s.se*k|round/k)";
+  jq -s -r "$MS$PM"'
     group_by(.dt) | sort_by(-.[0].dt) | .[] | . as $g
     | ([range(0; ($g[0].rod_reversed_blocks|length)/2)]) as $blocks
     | "| \($g[0].dt*1e6) | \($g|length) | tail first (%) | "
