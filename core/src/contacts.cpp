@@ -166,22 +166,22 @@ void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const
 // Tests every rod against the base and the lid, at every step: a rod's spheres are all within a
 // few tenths of a millimetre of a plate, and testing them, rod by rod, costs less than scheduling
 // them. A rod is skipped when its lowest sphere bottom and highest sphere top, taken over the
-// spheres that can be extreme (Spheres::rod_extremes), are clear of both plates by more than the
-// round-off of the spheres' heights (along a run of equal radii the heights are linear in k only
-// up to it).
+// spheres that can be extreme (Spheres::rod_extremes: one per radius for each, chosen by the sign
+// of a_z), are clear of both plates by more than kRoundoff.
 void test_rod_plates(const Model& m, const Spheres& s, const WallBounds& w,
                      std::vector<Contact>& out) {
   const double lid_z = m.lid ? w.lid_z : std::numeric_limits<double>::infinity();
-  const double* offset = s.rod_extremes.signed_offset.data();
-  const double* radius = s.rod_extremes.radius.data();
-  const std::size_t extremes = s.rod_extremes.radius.size();
+  const Spheres::RodExtremes& e = s.rod_extremes;
+  const double* radius = e.radius.data();
+  const std::size_t radii = e.radius.size();
   for (std::size_t rod = 0; rod < s.rod_count; ++rod) {
     const double z = s.rod_position[rod].z(), a_z = s.rod_axis[rod].z();
+    const double* down = (a_z >= 0 ? e.least_offset : e.greatest_offset).data();
+    const double* up = (a_z >= 0 ? e.greatest_offset : e.least_offset).data();
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-    for (std::size_t k = 0; k < extremes; ++k) {
-      const double height = z + offset[k] * a_z; // as rod_sphere_centre
-      lowest = std::min(lowest, height - radius[k]);
-      highest = std::max(highest, height + radius[k]);
+    for (std::size_t k = 0; k < radii; ++k) { // heights as rod_sphere_centre's
+      lowest = std::min(lowest, z + down[k] * a_z - radius[k]);
+      highest = std::max(highest, z + up[k] * a_z + radius[k]);
     }
     if (lowest - w.base_z >= kRoundoff && lid_z - highest >= kRoundoff)
       continue;

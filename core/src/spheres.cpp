@@ -23,13 +23,21 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
   spheres.rod_signed_offset.assign(model.rod.offset.begin(), model.rod.offset.begin() + per_rod);
   for (std::size_t k = 0; k < per_rod; ++k)
     spheres.rod_offset[k] = std::abs(model.rod.offset[k]);
-  spheres.rod_extremes = {};
-  for (std::size_t k = 0; k < per_rod; ++k)
-    if (k == 0 || k + 1 == per_rod || model.rod.radius[k] != model.rod.radius[k - 1] ||
-        model.rod.radius[k] != model.rod.radius[k + 1]) {
-      spheres.rod_extremes.signed_offset.push_back(model.rod.offset[k]);
-      spheres.rod_extremes.radius.push_back(model.rod.radius[k]);
+  Spheres::RodExtremes& extremes = spheres.rod_extremes;
+  extremes = {};
+  for (std::size_t k = 0; k < per_rod; ++k) {
+    const double r = model.rod.radius[k], s = model.rod.offset[k];
+    const auto same = std::find(extremes.radius.begin(), extremes.radius.end(), r);
+    if (same == extremes.radius.end()) {
+      extremes.radius.push_back(r);
+      extremes.least_offset.push_back(s);
+      extremes.greatest_offset.push_back(s);
+      continue;
     }
+    const std::size_t j = std::size_t(same - extremes.radius.begin());
+    extremes.least_offset[j] = std::min(extremes.least_offset[j], s);
+    extremes.greatest_offset[j] = std::max(extremes.greatest_offset[j], s);
+  }
   spheres.rod_reach = 0;
   for (double offset : spheres.rod_offset)
     spheres.rod_reach = std::max(spheres.rod_reach, offset);

@@ -48,11 +48,13 @@ struct Spheres {
   std::vector<double> rod_radius;        // radius of each rod sphere (mm)
   std::vector<double> rod_offset;        // |s_k| of each of the K spheres (mm)
   std::vector<double> rod_signed_offset; // s_k of each of the K spheres (mm)
-  // The spheres k of a rod that can be its lowest or highest (the ends of each run of equal
-  // radii: along a run, the height of a sphere's bottom or top is linear in k), as their offsets
-  // s_k and radii side by side: the plate test reads them for every rod at every step.
+  // The spheres of a rod that can be its lowest or highest: for each radius r among its spheres,
+  // the least and the greatest offset s_k of the spheres of that radius (the height z + s_k a_z
+  // of a sphere's bottom or top is monotonic in s_k, also as rounded: for a_z >= 0 the least
+  // offset gives the lowest bottom and the greatest the highest top, for a_z < 0 the reverse).
+  // Side by side: the plate test reads them for every rod at every step.
   struct RodExtremes {
-    std::vector<double> signed_offset, radius;
+    std::vector<double> least_offset, greatest_offset, radius;
   } rod_extremes;
   double rod_reach = 0;                  // the largest |s_k| (mm)
   const Vec3* bead_position = nullptr;   // the State's bead positions at their anchors
