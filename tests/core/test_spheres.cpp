@@ -93,3 +93,51 @@ TEST(Spheres, SynchroniseChangesOnlyTheRounding) {
   EXPECT_LT((synced.state().beads.position[0] - plain.state().beads.position[0]).norm(), 1e-10);
   EXPECT_LT((synced.state().beads.velocity[0] - plain.state().beads.velocity[0]).norm(), 1e-10);
 }
+
+TEST(Spheres, RodExtremesHoldTheLowestBottomAndTheHighestTop) {
+  // Spheres::rod_extremes keeps, per radius, the least and the greatest offset; the plate test
+  // takes the least for the bottom when a_z >= 0, the greatest when a_z < 0 (and the reverse for
+  // the top). Over 20,000 random axes (and a_z = 0, +-1 exactly) the lowest bottom and highest top
+  // so found are bitwise those of all spheres, as rod_sphere_centre rounds them: the paper's rod,
+  // and a rod whose tail radius comes back at the head (sections 1.1, 0.72, 1.1 mm: one entry for
+  // both runs of 1.1 mm). Checked to fail when the bottom always takes the least offset.
+  // (NeighbourList.PlateTestFollowsARodsTurn checks the plate test itself through a sign change.)
+  const nlohmann::json rods = {{"count", 1}};
+  for (const nlohmann::json& rod :
+       {nlohmann::json::object(),
+        nlohmann::json{{"sphere_counts", {3, 4, 3}}, {"sphere_diameters", {1.1, 0.72, 1.1}}}}) {
+    const Model m = model_with({{"rods", rods}, {"rod", rod}, {"plates", {{"gap", 5.0}}}});
+    State s = rodbead::testing::empty_state(m);
+    Spheres spheres;
+    init_spheres(m, spheres, 0);
+    const Spheres::RodExtremes& e = spheres.rod_extremes;
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> gauss;
+    for (int trial = 0; trial < 20003; ++trial) {
+      Vec3 axis(gauss(rng), gauss(rng), gauss(rng));
+      axis = trial < 20000 ? axis.normalized() : Vec3(0, 0, double(trial - 20001)); // 0, +-1
+      if (axis.z() == 0)
+        axis = Vec3(1, 0, 0);
+      s.rods.position[0] = Vec3(7, 3, 2.5 + 0.37 * gauss(rng));
+      s.rods.axis[0] = axis;
+      update_spheres(m, s, spheres);
+      double lowest = INFINITY, highest = -INFINITY;
+      for (std::size_t k = 0; k < spheres.per_rod; ++k) {
+        const double z = spheres.rod_sphere_centre(0, k).c[2];
+        lowest = std::min(lowest, z - spheres.rod_radius[k]);
+        highest = std::max(highest, z + spheres.rod_radius[k]);
+      }
+      const double z = s.rods.position[0].z(), a_z = axis.z();
+      double lowest_e = INFINITY, highest_e = -INFINITY;
+      for (std::size_t j = 0; j < e.radius.size(); ++j) {
+        const double down = a_z >= 0 ? e.least_offset[j] : e.greatest_offset[j];
+        const double up = a_z >= 0 ? e.greatest_offset[j] : e.least_offset[j];
+        lowest_e = std::min(lowest_e, z + down * a_z - e.radius[j]);
+        highest_e = std::max(highest_e, z + up * a_z + e.radius[j]);
+      }
+      ASSERT_EQ(lowest_e, lowest) << "axis " << axis.transpose();
+      ASSERT_EQ(highest_e, highest) << "axis " << axis.transpose();
+    }
+    EXPECT_EQ(e.radius.size(), rod.empty() ? 3u : 2u) << "one entry per distinct radius";
+  }
+}

@@ -7,7 +7,7 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes rods_long late late_variants kick flock_solver tau tau_dt (default:
+# solver_starts rods_probes rods_long late late_long late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
@@ -109,6 +109,12 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 4; ++seed)); do for dt in 2.5e-6 1.25e-6; do
         run late_mixture flock --independent --dt "$dt" --seeds $seed:$seed --seconds 8 \
           --transient 0 --block 0.5; done; done ;;
+    late_long)  # (iv f): where the takeover settles: the rods alone over 32 s from a random
+      # start, seeds 1-4 at 5, 2.5 and 1.25 us and 1-2 at 0.625 us (~45 CPU min at 95a36c3)
+      for ((seed = 1; seed <= 4; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7; do
+        ((seed > 2)) && [[ $dt == 6.25e-7 ]] && continue
+        run late_long flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
+          --block 0.5 --set beads.area_fraction=0; done; done ;;
     late_variants)  # (iv f): the late takeover with one setting changed (rods alone, 2.5 us,
       # seeds 1-4), then diluted to Phi_r = 0.03 in an L = 28 box at 2.5 and 1.25 us (~25 CPU min)
       for variant in materials.rod_plate.e=0.3 noise.eps=0; do for ((seed = 1; seed <= 4; ++seed)); do
