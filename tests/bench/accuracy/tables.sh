@@ -289,25 +289,34 @@ if [[ -s $d/rods_probes.jsonl ]]; then
     <(jq -s -c '.' "$d/rods_probes.jsonl")
 fi
 # (iv f) late times: from a random start, per dt the mean over seeds (+- s.e.) of the share of rods
-# running tail first and of their speed along the axis in 1 s blocks (two 0.5 s blocks of
-# accuracy_study flock --block); late_tables HEADING FILE
+# running tail first and of their speed along the axis in columns of WIDTH s (default 1; each the
+# mean of WIDTH / block blocks of accuracy_study flock --block); late_tables HEADING FILE [WIDTH]
 late_tables() {
-  local heading=$1 input=$2
+  local heading=$1 input=$2 width=${3:-1} seconds columns header="| dt (us) | starts | quantity |"
+  seconds=$(jq -s '.[0].seconds | floor' "$input")
+  columns=$((seconds / width))
+  for ((k = 0; k < columns; ++k)); do header+=" $((k * width))-$(((k + 1) * width)) s |"; done
   echo
   echo "### $heading"
   echo
-  echo "| dt (us) | starts | quantity | 0-1 s | 1-2 s | 2-3 s | 3-4 s | 4-5 s | 5-6 s | 6-7 s | 7-8 s |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
-  jq -s -r "$MS$PM"'
+  echo "$header"
+  echo "|---|---|---$(printf '|---%.0s' $(seq "$columns"))|"
+  jq -s -r --argjson width "$width" "$MS$PM"'
+    def column($k; $per): .[$k * $per : ($k + 1) * $per] | add / $per;
     group_by(.dt) | sort_by(-.[0].dt) | .[] | . as $g
-    | ([range(0; ($g[0].rod_reversed_blocks|length)/2)]) as $blocks
+    | ($width / $g[0].block | round) as $per
+    | ([range(0; ($g[0].rod_reversed_blocks|length) / $per)]) as $columns
     | "| \($g[0].dt*1e6) | \($g|length) | tail first (%) | "
-        + ($blocks | map(. as $k | $g | ms((.rod_reversed_blocks[2*$k] + .rod_reversed_blocks[2*$k+1]) * 50) | pm(.; 1)) | join(" | ")) + " |",
+        + ($columns | map(. as $k | $g | ms(.rod_reversed_blocks | column($k; $per) * 100) | pm(.; 1)) | join(" | ")) + " |",
       "| \($g[0].dt*1e6) | \($g|length) | along axis (mm/s) | "
-        + ($blocks | map(. as $k | $g | ms((.rod_along_blocks[2*$k] + .rod_along_blocks[2*$k+1]) / 2) | pm(.; 100)) | join(" | ")) + " |"
+        + ($columns | map(. as $k | $g | ms(.rod_along_blocks | column($k; $per)) | pm(.; 100)) | join(" | ")) + " |"
   ' "$input"
 }
 [[ ! -s $d/late_rods.jsonl ]] ||
   late_tables "(iv f) The rods alone over 8 s from a random start (first_order)" "$d/late_rods.jsonl"
 [[ ! -s $d/late_mixture.jsonl ]] ||
   late_tables "(iv f) The mixture's rods over 8 s from a random start (first_order)" "$d/late_mixture.jsonl"
+[[ ! -s $d/late_long.jsonl ]] ||
+  late_tables "(iv f) The rods alone over 32 s from a random start (first_order), 4 s columns" "$d/late_long.jsonl" 4
+[[ ! -s $d/late_lone.jsonl ]] ||
+  late_tables "(iv f) One rod alone over 32 s from a random start (first_order), 4 s columns" "$d/late_lone.jsonl" 4
