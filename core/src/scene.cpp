@@ -588,8 +588,9 @@ std::string time_step_caveat(const Model& m) {
   if (!rods && m.bead_count == 0)
     return "";
   const double validated = rods ? kRodStep : kBedValidated;
-  // s: how long after a random start the rods' step is validated (docs/ACCURACY.md (iv f))
-  constexpr double kRodsValidatedDuration = 1.0;
+  // s: how long after a random start the rods' step is validated: the flock's first second ((iv
+  // e)), a lone rod's first 2 s ((ii)); later the share tail first depends on the step ((iv f))
+  const double validated_duration = m.rod_count > 1 ? 1.0 : 2.0;
   const double duration = double(m.total_frames * m.steps_per_frame) * m.dt;
   std::ostringstream out;
   if (m.dt > validated * (1 + 1e-9))
@@ -599,11 +600,13 @@ std::string time_step_caveat(const Model& m) {
                    "% "
                    "high, at 10 us most rods of the flock run tail first"
                  : "beads (docs/ACCURACY.md (iii))");
-  if (m.rod_count > 1 && duration > kRodsValidatedDuration * (1 + 1e-9))
+  if (rods && duration > validated_duration * (1 + 1e-9))
     out << (out.tellp() > 0 ? "; " : "") << "a run of " << duration
-        << " s with rods is longer than the first second, beyond which the share of rods running "
-           "tail first grows at every step measured (faster the smaller the step) and no step is "
-           "validated (docs/ACCURACY.md (iv f))";
+        << " s with rods is longer than the " << validated_duration
+        << " s after a random start that the rods' step is validated for: later the share of "
+           "rods running tail first settles at a level that depends on the step (rods alone: "
+           "34 % at 5 us, 54 % at 2.5 us, 89 % at 0.3125 us) and no step is validated "
+           "(docs/ACCURACY.md (iv f))";
   return out.str();
 }
 

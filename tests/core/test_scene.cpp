@@ -487,8 +487,9 @@ TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
 }
 
 TEST(SceneTimeStep, CaveatForRodsBeyondTheFirstSecond) {
-  // (iv f): the rods' step is validated over the first second after a random start only; a
-  // longer run with rods gets a note (a lone rod does not: its cycle is converged, (ii)).
+  // (iv f): the rods' step is validated over the first second after a random start only (a lone
+  // rod's over 2 s, (ii): it leaves its head-first cycle every 15-40 s, more often and for longer
+  // the smaller the step); a longer run with rods gets a note.
   auto caveat = [](const json& scene) { return time_step_caveat(build_model(scene, kSource)); };
   auto lasting = [](int rods, double seconds, double dt) {
     return json{{"rods", {{"count", rods}}},
@@ -500,7 +501,8 @@ TEST(SceneTimeStep, CaveatForRodsBeyondTheFirstSecond) {
   const std::string note = caveat(lasting(2, 2.0, 2.5e-6));
   EXPECT_NE(note.find("a run of 2 s with rods"), std::string::npos) << note;
   EXPECT_NE(note.find("docs/ACCURACY.md (iv f)"), std::string::npos) << note;
-  EXPECT_EQ(caveat(lasting(1, 50.0, 2.5e-6)), "");
+  EXPECT_EQ(caveat(lasting(1, 2.0, 2.5e-6)), "");
+  EXPECT_NE(caveat(lasting(1, 50.0, 2.5e-6)).find("longer than the 2 s"), std::string::npos);
   const std::string both = caveat(lasting(2, 2.0, 5e-6));
   EXPECT_NE(both.find("time.dt = 5 us"), std::string::npos) << both;
   EXPECT_NE(both.find("; a run of 2 s"), std::string::npos) << both;
