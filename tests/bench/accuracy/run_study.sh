@@ -7,7 +7,7 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes rods_long late late_long late_lone late_variants kick flock_solver tau tau_dt (default:
+# solver_starts rods_probes rods_long late late_long late_lone late_lone_eps late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
@@ -121,6 +121,13 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 8; ++seed)); do for dt in 2.5e-6 6.25e-7; do
         run late_lone flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 --set beads.area_fraction=0 --set box.L=4 --set rods.area_fraction=0.0127
+      done; done ;;
+    late_lone_eps)  # (iv f): the lone rod of late_lone at eps = 0.1 /mm over 16 s, seeds 1-8 at 5,
+      # 2.5, 1.25, 0.625 and 0.3125 us (~20 CPU min at 95a36c3)
+      for ((seed = 1; seed <= 8; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do
+        run late_lone_eps flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
+          --set rods.area_fraction=0.0127 --set noise.eps=0.1
       done; done ;;
     late_variants)  # (iv f): the late takeover with one setting changed (rods alone, 2.5 us,
       # seeds 1-4), then diluted to Phi_r = 0.03 in an L = 28 box at 2.5 and 1.25 us (~25 CPU min)
