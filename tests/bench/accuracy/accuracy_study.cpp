@@ -22,7 +22,9 @@
 //       settings; one line per seed, then (for two or more seeds) a summary line with the mean and
 //       the standard error over the seeds. With --block B (s) the rods' speed along the axis and
 //       their share tail first are also given per block of B s of the measured window
-//       (rod_along_blocks, rod_reversed_blocks): how they evolve in time.
+//       (rod_along_blocks, rod_reversed_blocks): how they evolve in time. With --transient-set k=v
+//       (repeatable) the transient runs with these overrides too (e.g. time.dt=3.125e-7 and
+//       noise.eps=0.1 to bring a lone rod into its tail-first cycle), the measurement from its end.
 //   accuracy_study kick --dt DT --seeds A:B --kick-type T --kick D [--kicks K] [--transient T0]
 //       the single rod of `rod` (18 mm box) knocked off its bouncing cycle: after T0 s, K times
 //       per seed, a kick of size D of type T (along: D mm/s off its speed along the axis; vz: D
@@ -75,7 +77,8 @@ struct Args {
   int kicks = 30;                 // kick: per seed
   bool independent = false;       // flock: a fresh start and transient per seed
   std::vector<std::string> sets;
-  std::vector<std::string> variants; // flock: comma-separated key=value lists, one run each
+  std::vector<std::string> transient_sets; // flock --independent: overrides for the transient only
+  std::vector<std::string> variants;       // flock: comma-separated key=value lists, one run each
 };
 
 Args parse(int argc, char** argv) {
@@ -114,6 +117,8 @@ Args parse(int argc, char** argv) {
       a.block = std::stod(v);
     else if (k == "--set")
       a.sets.push_back(v);
+    else if (k == "--transient-set")
+      a.transient_sets.push_back(v);
     else if (k == "--variant")
       a.variants.push_back(v);
     else if (k == "--seeds") {
@@ -648,6 +653,29 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
   return out;
 }
 
+// With --transient-set: the transient under the measurement's settings plus these (time.dt among
+// them: the transient must then last a whole number of both steps), and the measurement's
+// simulator started from its end state, its step count taken at the measurement's dt (the plate
+// phase is step x dt). Without: the measurement's own simulator, from its random start.
+Simulator transient_run(const Args& a, const json& scene, const std::vector<std::string>& sets,
+                        const Model& m) {
+  std::vector<std::string> transient_sets = sets;
+  transient_sets.insert(transient_sets.end(), a.transient_sets.begin(), a.transient_sets.end());
+  const Model mt = a.transient_sets.empty() ? m : make_model(scene, transient_sets, "flock");
+  Simulator warm(mt);
+  for (std::int64_t i = 0, n = steps_for(a.transient, mt.dt); i < n; ++i)
+    warm.step();
+  if (a.transient_sets.empty())
+    return warm;
+  State s = warm.state();
+  s.step = std::llround(s.time / m.dt);
+  if (std::abs(double(s.step) * m.dt - s.time) > 1e-9 * s.time)
+    throw std::runtime_error("--transient must be a whole number of both time steps");
+  s.time = double(s.step) * m.dt;
+  s.diagnostics.reset();
+  return Simulator(m, s);
+}
+
 // --independent: per seed, the whole run (start, transient, measurement) under the scene seed.
 std::vector<json> run_flock_independent(const Args& a) {
   if (!a.variants.empty())
@@ -666,17 +694,17 @@ std::vector<json> run_flock_independent(const Args& a) {
     std::vector<std::string> sets = a.sets;
     sets.push_back("seed=" + std::to_string(seed));
     const Model m = make_model(scene, sets, "flock");
-    Simulator sim(m);
     Clock warm;
     warm.start();
-    for (std::int64_t i = 0, n = steps_for(a.transient, a.dt); i < n; ++i)
-      sim.step();
+    Simulator sim = transient_run(a, scene, sets, m);
     warm.stop();
     sim.reset_diagnostics();
     json line = measure_flock(a, sim, m, sets);
     line["independent"] = true;
     line["seed"] = seed;
     line["transient_cpu_s"] = warm.cpu;
+    if (!a.transient_sets.empty())
+      line["transient_sets"] = a.transient_sets;
     for (std::size_t k = 0; k < std::size(keys); ++k)
       values[k].push_back(line.at(keys[k]).get<double>());
     out.push_back(line);

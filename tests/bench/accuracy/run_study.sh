@@ -7,7 +7,7 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes rods_long late late_long late_lone late_lone_eps late_variants kick flock_solver tau tau_dt (default:
+# solver_starts rods_probes rods_long late late_long late_lone late_lone_eps late_escape late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
@@ -128,6 +128,15 @@ for section in "${sections[@]}"; do
         run late_lone_eps flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
           --transient 0 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
           --set rods.area_fraction=0.0127 --set noise.eps=0.1
+      done; done ;;
+    late_escape)  # (iv f): how long the lone rod stays tail first, from the same tail-first states:
+      # 7 s at 0.3125 us and eps = 0.1 /mm (seeds 3, 6, 8 of late_lone_eps are then tail first),
+      # then 16 s at the default eps and 0.625, 1.25, 2.5 and 5 us (~11 CPU min at 95a36c3)
+      for seed in 3 6 8; do for dt in 6.25e-7 1.25e-6 2.5e-6 5e-6; do
+        run late_escape flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
+          --transient 7 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
+          --set rods.area_fraction=0.0127 --transient-set time.dt=3.125e-7 \
+          --transient-set noise.eps=0.1
       done; done ;;
     late_variants)  # (iv f): the late takeover with one setting changed (rods alone, 2.5 us,
       # seeds 1-4), then diluted to Phi_r = 0.03 in an L = 28 box at 2.5 and 1.25 us (~25 CPU min)
