@@ -7,7 +7,8 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes rods_long late late_long late_lone late_lone_eps late_escape late_variants kick flock_solver tau tau_dt (default:
+# solver_starts rods_probes rods_long late late_long late_lone late_lone_eps late_escape
+# late_escape_variants late_long_end_of_step late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
@@ -137,6 +138,30 @@ for section in "${sections[@]}"; do
           --transient 7 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
           --set rods.area_fraction=0.0127 --transient-set time.dt=3.125e-7 \
           --transient-set noise.eps=0.1
+      done; done ;;
+    late_escape_variants)  # (iv f): late_escape at 5 us with one setting changed after the
+      # transient (the transient as in late_escape), then end_of_step at 2.5 and 0.625 us
+      # (~12 CPU min at d8d89dc)
+      for seed in 3 6 8; do
+        for variant in noise.eps=0 solver.restitution_threshold=0.05 solver.restitution_threshold=3; do
+          run late_escape_variants flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 16 \
+            --transient 7 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
+            --set rods.area_fraction=0.0127 --set "$variant" --transient-set time.dt=3.125e-7 \
+            --transient-set noise.eps=0.1
+        done
+        for dt in 5e-6 2.5e-6 6.25e-7; do
+          run late_escape_variants flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
+            --transient 7 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
+            --set rods.area_fraction=0.0127 --set solver.late_impacts=end_of_step \
+            --transient-set time.dt=3.125e-7 --transient-set noise.eps=0.1 \
+            --transient-set solver.late_impacts=first_order
+        done
+      done ;;
+    late_long_end_of_step)  # (iv f): late_long's rods alone with end_of_step late impacts, seeds
+      # 1-4 at 5 and 2.5 us (~10 CPU min at d8d89dc)
+      for ((seed = 1; seed <= 4; ++seed)); do for dt in 5e-6 2.5e-6; do
+        run late_long_end_of_step flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set solver.late_impacts=end_of_step
       done; done ;;
     late_variants)  # (iv f): the late takeover with one setting changed (rods alone, 2.5 us,
       # seeds 1-4), then diluted to Phi_r = 0.03 in an L = 28 box at 2.5 and 1.25 us (~25 CPU min)
