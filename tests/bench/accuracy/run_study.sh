@@ -26,6 +26,11 @@ sections=("$@")
 data=$here/data
 mkdir -p "$data"
 dts=(2e-5 1e-5 5e-6 2.5e-6 1.25e-6)
+# (iv f): one rod alone (L = 4, the 18 mm box of `rod`: Phi_r = 0.0127 gives one rod), and the
+# transient that leaves seeds 3, 6 and 8 of it in the tail-first cycle (7 s at 0.3125 us and eps =
+# 0.1 /mm, with --transient 7)
+lone_rod=(--set beads.area_fraction=0 --set box.L=4 --set rods.area_fraction=0.0127)
+tail_first_start=(--transient-set time.dt=3.125e-7 --transient-set noise.eps=0.1)
 
 run() {  # run SECTION ARGS...: one measurement, appended to data/SECTION.jsonl
   local section=$1; shift
@@ -117,44 +122,37 @@ for section in "${sections[@]}"; do
         ((seed > 2)) && [[ $dt == 6.25e-7 || $dt == 3.125e-7 ]] && continue
         run late_long flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 --set beads.area_fraction=0; done; done ;;
-    late_lone)  # (iv f): the same 32 s for one rod alone (L = 4, the 18 mm box of `rod`: Phi_r =
-      # 0.0127 gives one rod), seeds 1-8 at 2.5 and 0.625 us (~25 CPU min at 95a36c3)
+    late_lone)  # (iv f): the same 32 s for one rod alone, seeds 1-8 at 2.5 and 0.625 us (~25 CPU
+      # min at 95a36c3)
       for ((seed = 1; seed <= 8; ++seed)); do for dt in 2.5e-6 6.25e-7; do
         run late_lone flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
-          --block 0.5 --set beads.area_fraction=0 --set box.L=4 --set rods.area_fraction=0.0127
+          --block 0.5 "${lone_rod[@]}"
       done; done ;;
     late_lone_eps)  # (iv f): the lone rod of late_lone at eps = 0.1 /mm over 16 s, seeds 1-8 at 5,
       # 2.5, 1.25, 0.625 and 0.3125 us (~20 CPU min at 95a36c3)
       for ((seed = 1; seed <= 8; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do
         run late_lone_eps flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
-          --transient 0 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
-          --set rods.area_fraction=0.0127 --set noise.eps=0.1
+          --transient 0 --block 0.5 "${lone_rod[@]}" --set noise.eps=0.1
       done; done ;;
-    late_escape)  # (iv f): how long the lone rod stays tail first, from the same tail-first states:
-      # 7 s at 0.3125 us and eps = 0.1 /mm (seeds 3, 6, 8 of late_lone_eps are then tail first),
-      # then 16 s at the default eps and 0.625, 1.25, 2.5 and 5 us (~11 CPU min at 95a36c3)
+    late_escape)  # (iv f): how long the lone rod stays tail first, from the same tail-first states
+      # (tail_first_start), then 16 s at the default eps and 0.625, 1.25, 2.5 and 5 us (~11 CPU min
+      # at 95a36c3)
       for seed in 3 6 8; do for dt in 6.25e-7 1.25e-6 2.5e-6 5e-6; do
         run late_escape flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
-          --transient 7 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
-          --set rods.area_fraction=0.0127 --transient-set time.dt=3.125e-7 \
-          --transient-set noise.eps=0.1
+          --transient 7 --block 0.5 "${lone_rod[@]}" "${tail_first_start[@]}"
       done; done ;;
-    late_escape_variants)  # (iv f): late_escape at 5 us with one setting changed after the
-      # transient (the transient as in late_escape), then end_of_step at 2.5 and 0.625 us
-      # (~12 CPU min at d8d89dc)
+    late_escape_variants)  # (iv f): late_escape at 5 us with one setting changed (the two
+      # thresholds apply to the transient too), then end_of_step after late_escape's transient at
+      # 5, 2.5 and 0.625 us (~12 CPU min at d8d89dc)
       for seed in 3 6 8; do
         for variant in noise.eps=0 solver.restitution_threshold=0.05 solver.restitution_threshold=3; do
           run late_escape_variants flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 16 \
-            --transient 7 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
-            --set rods.area_fraction=0.0127 --set "$variant" --transient-set time.dt=3.125e-7 \
-            --transient-set noise.eps=0.1
+            --transient 7 --block 0.5 "${lone_rod[@]}" --set "$variant" "${tail_first_start[@]}"
         done
         for dt in 5e-6 2.5e-6 6.25e-7; do
           run late_escape_variants flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
-            --transient 7 --block 0.5 --set beads.area_fraction=0 --set box.L=4 \
-            --set rods.area_fraction=0.0127 --set solver.late_impacts=end_of_step \
-            --transient-set time.dt=3.125e-7 --transient-set noise.eps=0.1 \
-            --transient-set solver.late_impacts=first_order
+            --transient 7 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=end_of_step \
+            "${tail_first_start[@]}" --transient-set solver.late_impacts=first_order
         done
       done ;;
     late_long_end_of_step)  # (iv f): late_long's rods alone with end_of_step late impacts, seeds
