@@ -119,6 +119,9 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
           {"neighbour_rebuilds", after.neighbour_rebuilds - before.neighbour_rebuilds},
           {"drift_measurements", after.drift_measurements - before.drift_measurements},
           {"coulomb_fallbacks", after.coulomb_fallbacks - before.coulomb_fallbacks},
+          {"rod_impacts_in_time_per_step",
+           double(after.rod_impacts_in_time - before.rod_impacts_in_time) / steps},
+          {"rod_impact_caps", after.rod_impact_caps - before.rod_impact_caps},
           {"stage_fraction", stage_fractions(sim.times())},
           {"build", nlohmann::json::parse(build_info_json("rodbead bench", {"core"}))["identity"]}};
 }

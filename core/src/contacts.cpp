@@ -260,6 +260,36 @@ std::uint64_t test_riders(const Model& m, const Spheres& s, NeighbourList& list,
   return tested;
 }
 
+// Model::check_schedule: tests every listed pair and every sphere's walls, and counts the
+// contacts the schedule did not find, and the spheres that moved farther in the plane since the
+// list's build than the drift bound says (the list could then miss a pair).
+std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourList& list,
+                              const WallBounds& w, std::size_t found) {
+  std::uint64_t misses = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Centre c = s.centre(i);
+    const double moved =
+        std::hypot(c[0] - list.check_anchor[2 * i], c[1] - list.check_anchor[2 * i + 1]);
+    misses += moved > list.drift + kRoundoff;
+  }
+  std::vector<Contact> all;
+  for (const SpherePair& p : list.pairs) {
+    Centre a;
+    double dx, dy, dz;
+    const double d2 = pair_distance2(s, p, a, dx, dy, dz);
+    if (d2 < p.reach * p.reach)
+      all.push_back(pair_contact(m, s, p, a, dx, dy, dz, d2));
+  }
+  for (std::size_t i = 0; i < s.size(); ++i)
+    test_walls(m, s, i, w, all);
+  for (std::size_t rod = 0; rod < s.rod_count; ++rod) // every sphere, not only the extremes
+    rod_plate_contacts(m, s, rod, w, all);
+  const std::size_t total = all.size();
+  return misses + (total > found ? total - found : 0);
+}
+
+} // namespace
+
 // Isolated contacts first (as found), then the others by (part, first sphere, kind, second
 // sphere), where the parts are sphere pairs, plates, lateral walls. An isolated contact has both
 // bodies beads (or a bead and a wall) with this one contact.
@@ -299,36 +329,6 @@ void order_contacts(const Model& m, const std::vector<Contact>& contacts, Contac
       count[c.body_b] = 0;
   }
 }
-
-// Model::check_schedule: tests every listed pair and every sphere's walls, and counts the
-// contacts the schedule did not find, and the spheres that moved farther in the plane since the
-// list's build than the drift bound says (the list could then miss a pair).
-std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourList& list,
-                              const WallBounds& w, std::size_t found) {
-  std::uint64_t misses = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const Centre c = s.centre(i);
-    const double moved =
-        std::hypot(c[0] - list.check_anchor[2 * i], c[1] - list.check_anchor[2 * i + 1]);
-    misses += moved > list.drift + kRoundoff;
-  }
-  std::vector<Contact> all;
-  for (const SpherePair& p : list.pairs) {
-    Centre a;
-    double dx, dy, dz;
-    const double d2 = pair_distance2(s, p, a, dx, dy, dz);
-    if (d2 < p.reach * p.reach)
-      all.push_back(pair_contact(m, s, p, a, dx, dy, dz, d2));
-  }
-  for (std::size_t i = 0; i < s.size(); ++i)
-    test_walls(m, s, i, w, all);
-  for (std::size_t rod = 0; rod < s.rod_count; ++rod) // every sphere, not only the extremes
-    rod_plate_contacts(m, s, rod, w, all);
-  const std::size_t total = all.size();
-  return misses + (total > found ? total - found : 0);
-}
-
-} // namespace
 
 void find_contacts(const Model& m, const Spheres& s, NeighbourList& list, double base_z,
                    double lid_z, std::int64_t now, std::vector<Contact>& contacts,

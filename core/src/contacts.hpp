@@ -84,4 +84,8 @@ void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& li
                    std::vector<Contact>& lone_plate, std::vector<RestingContact>& resting,
                    ContactOrder& order, ContactScratch& scratch, ContactCounts& counts);
 
+// Fills `order` for `contacts` as find_contacts does (for a list changed after it).
+void order_contacts(const Model& model, const std::vector<Contact>& contacts, ContactOrder& order,
+                    ContactScratch& scratch);
+
 } // namespace rodbead

@@ -33,13 +33,20 @@ Turn turn(double x) {
   return {std::sin(x), 2 * half * half};
 }
 
+// Rodrigues' formula: the axis a turned about the unit vector n by the angle of `t`, then the
+// angular velocity of a symmetric top with that axis and angular momentum |L| n.
+void rotate(const Model& m, const Vec3& n, double momentum, const Turn& t, Vec3& a, Vec3& w) {
+  a = a * (1 - t.versine) + n.cross(a) * t.sine + n * (n.dot(a) * t.versine);
+  a *= 1 / a.norm();
+  w = momentum * (n * m.rod.inverse_inertia_perp +
+                  (m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) * n.dot(a) * a);
+}
+
 } // namespace
 
 void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& flights) {
   const double fall = 0.5 * m.gravity * dt * dt, dv = m.gravity * dt;
-  const double ip = m.rod.inertia_perp, ia = m.rod.inertia_axis;
-  const double inverse_ip = m.rod.inverse_inertia_perp;
-  const double axial = m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp, rate = dt / ip;
+  const double ip = m.rod.inertia_perp, ia = m.rod.inertia_axis, rate = dt / ip;
   flights.flight.resize(rods.size());
   for (std::size_t r = 0; r < rods.size(); ++r) {
     Vec3& x = rods.position[r];
@@ -59,14 +66,26 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
       f.versine = t.versine;
       f.known = true;
     }
-    if (f.momentum == 0)
-      continue;
-    // Rodrigues' formula: a turns about L by the angle |L| dt / I_perp.
-    const Vec3& n = f.unit_momentum;
-    a = a * (1 - f.versine) + n.cross(a) * f.sine + n * (n.dot(a) * f.versine);
-    a *= 1 / a.norm();
-    w = f.momentum * (n * inverse_ip + axial * n.dot(a) * a);
+    if (f.momentum > 0) // a turns about L by the angle |L| dt / I_perp
+      rotate(m, f.unit_momentum, f.momentum, {f.sine, f.versine}, a, w);
   }
+}
+
+RodMotion fly_rod(const Model& m, const RodMotion& rod, double t) {
+  RodMotion out = rod;
+  out.position += rod.velocity * t;
+  out.position.z() -= 0.5 * m.gravity * t * t;
+  out.velocity.z() -= m.gravity * t;
+  const Vec3 L =
+      rod_angular_momentum(m.rod.inertia_perp, m.rod.inertia_axis, rod.angular_velocity, rod.axis);
+  const double momentum = L.norm(), angle = momentum * t / m.rod.inertia_perp;
+  if (momentum > 0) {
+    Turn turned = turn(std::abs(angle));
+    if (angle < 0)
+      turned.sine = -turned.sine;
+    rotate(m, L * (1 / momentum), momentum, turned, out.axis, out.angular_velocity);
+  }
+  return out;
 }
 
 } // namespace rodbead

@@ -30,4 +30,12 @@ struct RodFlights {
 
 void free_flight_rods(const Model& model, RodState& rods, double dt, RodFlights& flights);
 
+// One rod's pose and velocities.
+struct RodMotion {
+  Vec3 position, velocity, axis, angular_velocity;
+};
+// The same free flight for one rod over any duration t (negative: back in time), with L computed
+// afresh (rod_impacts.hpp flies a rod to and between its impact times).
+RodMotion fly_rod(const Model& model, const RodMotion& rod, double t);
+
 } // namespace rodbead

@@ -258,10 +258,10 @@ const std::vector<Key>& schema() {
        0,
        0,
        false,
-       {"end_of_step", "first_order"},
+       {"end_of_step", "first_order", "time_of_impact"},
        "",
-       "a plate impact found at the end of its step is solved then, or as it happened "
-       "(docs/physics.md)"},
+       "a plate impact found at the end of its step is solved then, as it happened to first "
+       "order, or (a rod touching only the plates) at its root-found time (docs/physics.md)"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;
@@ -509,7 +509,10 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   m.position_sweeps = scene.at("solver").at("position_sweeps").get<int>();
   m.velocity_tolerance = num(scene, "/solver/velocity_tolerance");
   m.neighbour_skin = num(scene, "/solver/neighbour_skin");
-  m.late_impacts_first_order = scene.at("solver").at("late_impacts") == "first_order";
+  const std::string late = scene.at("solver").at("late_impacts");
+  m.late_impacts = late == "end_of_step"    ? LateImpacts::end_of_step
+                   : late == "first_order" ? LateImpacts::first_order
+                                           : LateImpacts::time_of_impact;
   // A resting contact builds up at most (g + peak plate acceleration) dt of approach speed per
   // step; twice that separates resting contact from real impacts (tens of mm/s). Below
   // kThresholdStep the threshold stays that of kThresholdStep: it is part of the model (which

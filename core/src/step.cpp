@@ -23,6 +23,7 @@
 #include "free_flight.hpp"
 #include "neighbour_list.hpp"
 #include "plate_noise.hpp"
+#include "rod_impacts.hpp"
 #include "rodbead/simulator.hpp"
 #include "spheres.hpp"
 
@@ -40,6 +41,7 @@ struct Workspace {
   RodFlights rod_flights;
   ProjectionWorkspace projection;
   NoiseScratch noise;
+  RodImpactScratch rod_impacts;
   // The bodies of this step's contacts, once each, with their poses before the projection.
   struct TouchedBody {
     int body;
@@ -190,6 +192,9 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   collect_touched(m, s, ws);
   {
     StageTimer t(times.solve, timed);
+    if (m.late_impacts == LateImpacts::time_of_impact && m.rod_count)
+      solve_rod_impacts_in_time(m, s, ws.contacts, ws.contact_order, ws.contact_scratch, ws.solver,
+                                ws.noise, ws.rod_impacts, report);
     const SolveReport general =
         solve_contacts(m, s, ws.contacts, ws.contact_order, m.base_velocity(s.time), ws.solver);
     report.sweeps = std::max(report.sweeps, general.sweeps);

@@ -21,6 +21,8 @@ struct Material {
 enum class LateralBoundary { none, circle, annulus };
 enum class NoiseMode { set, add };
 enum class InitialCondition { random, aligned };
+// How a plate impact found at the end of its step is solved (solver.late_impacts, docs/physics.md).
+enum class LateImpacts { end_of_step, first_order, time_of_impact };
 
 struct Model {
   // Box: periodic in x and y with side box_length when there is no lateral boundary.
@@ -59,9 +61,11 @@ struct Model {
   double velocity_tolerance = 0;    // mm/s: a contact approaching slower than this is resolved
   double restitution_threshold = 0; // mm/s: impacts slower than this are perfectly inelastic
   double neighbour_skin = 0;        // mm
-  // Plate impacts found at the end of their step: solved as they happened, to first order in the
-  // lateness (wall_impact, core/src/contact_solver.hpp; the default), or at the end of the step.
-  bool late_impacts_first_order = true;
+  // Plate impacts found at the end of their step: solved at the end of the step; as they
+  // happened, to first order in the lateness (wall_impact, core/src/contact_solver.hpp; the
+  // default); or, for a rod touching nothing but the plates, at their own time
+  // (core/src/rod_impacts.hpp), the others to first order.
+  LateImpacts late_impacts = LateImpacts::first_order;
   // Validation only (not a scene key; tests set it): each step also tests every listed pair and
   // every sphere's walls, and counts in WorkCounters::schedule_misses the contacts that the
   // narrow phase's schedules skipped (always zero if the schedules are right). O(N) per step.

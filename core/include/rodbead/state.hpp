@@ -51,6 +51,9 @@ struct WorkCounters {
   // Phases of contacts alone in their island that Coulomb's law had no exact solution for
   // (Painleve's case) and Gauss-Seidel resolved instead (contact_solver.cpp).
   std::uint64_t coulomb_fallbacks = 0;
+  // solver.late_impacts = "time_of_impact" (rod_impacts.hpp): rod-plate impacts solved at their
+  // own time, and rods whose search stopped at the cap of impacts per step.
+  std::uint64_t rod_impacts_in_time = 0, rod_impact_caps = 0;
 };
 
 struct State {

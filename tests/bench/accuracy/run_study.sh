@@ -7,7 +7,8 @@
 #
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
-# solver_starts rods_probes rods_long late late_long late_lone late_lone_eps late_escape
+# solver_starts rods_probes rods_long late late_long late_lone late_lone_in_time
+# late_lone_in_time_fine late_lone_eps late_escape
 # late_escape_variants late_long_end_of_step late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
@@ -127,6 +128,15 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 8; ++seed)); do for dt in 2.5e-6 6.25e-7; do
         run late_lone flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 "${lone_rod[@]}"
+      done; done ;;
+    late_lone_in_time|late_lone_in_time_fine)  # (iv f): late_lone with the lone rod's impacts
+      # solved at their own time (solver.late_impacts = time_of_impact), seeds 1-8 at 5, 2.5 and
+      # 1.25 us, and (_fine) at 0.625 us (~9 and ~10 CPU min)
+      steps=(5e-6 2.5e-6 1.25e-6)
+      [[ $section == late_lone_in_time_fine ]] && steps=(6.25e-7)
+      for ((seed = 1; seed <= 8; ++seed)); do for dt in "${steps[@]}"; do
+        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 \
+          --transient 0 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=time_of_impact
       done; done ;;
     late_lone_eps)  # (iv f): the lone rod of late_lone at eps = 0.1 /mm over 16 s, seeds 1-8 at 5,
       # 2.5, 1.25, 0.625 and 0.3125 us (~20 CPU min at 95a36c3)

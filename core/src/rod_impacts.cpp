@@ -1,0 +1,250 @@
+// Rod-plate impacts at their own time; see rod_impacts.hpp.
+#include "rod_impacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bodies.hpp"
+#include "free_flight.hpp"
+#include "neighbour_list.hpp"
+
+namespace rodbead {
+namespace {
+
+// Sphere k of a rod against the base (side 1) or the lid (side -1).
+struct SpherePlate {
+  int k;
+  double side;
+};
+
+double sphere_height(const Model& m, const RodMotion& rod, int k) {
+  return rod.position.z() + m.rod.offset[std::size_t(k)] * rod.axis.z();
+}
+
+// Surface gap (mm) of the sphere to its plate at time t, negative when overlapping.
+double plate_gap(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
+  const double z = sphere_height(m, rod, p.k), r = m.rod.radius[std::size_t(p.k)];
+  const double base = m.base_height(t);
+  return p.side > 0 ? z - r - base : base + m.gap - z - r;
+}
+
+// The gap's rate (mm/s): the contact point's normal velocity relative to the plate.
+double plate_gap_rate(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
+  const Vec3 lever = m.rod.offset[std::size_t(p.k)] * rod.axis;
+  const double u = rod.velocity.z() + rod.angular_velocity.cross(lever).z();
+  return p.side * (u - m.base_velocity(t));
+}
+
+// The time in [t0, t1] at which the gap reaches zero, the rod flying from `rod` at t0, where
+// g(t0) = g0 >= 0 > g(t1) = g1: safeguarded Newton, kept inside the sign bracket (bisection
+// where it would leave it), stopped at |g| <= 1e-14 mm or a bracket of round-off width.
+double contact_time(const Model& m, const RodMotion& rod, double t0, double t1, double g0,
+                    double g1, SpherePlate p) {
+  double lo = t0, hi = t1;
+  double t = t0 + (t1 - t0) * g0 / (g0 - g1);
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    const RodMotion at = fly_rod(m, rod, t - t0);
+    const double g = plate_gap(m, at, t, p);
+    if (std::abs(g) <= 1e-14)
+      return t;
+    (g > 0 ? lo : hi) = t;
+    if (hi - lo <= 1e-15 * t1)
+      return hi;
+    const double rate = plate_gap_rate(m, at, t, p);
+    double next = rate < 0 ? t - g / rate : -1;
+    if (!(next > lo && next < hi))
+      next = 0.5 * (lo + hi);
+    t = next;
+  }
+  return hi;
+}
+
+// The next contact of the rod in (t0, t1]: `found` false when none; `leave` when it is one the
+// end-of-step solver takes (a sphere already overlapping at t0).
+struct NextContact {
+  bool found = false, leave = false;
+  double time = 0;
+  SpherePlate plate{0, 0};
+};
+
+NextContact next_contact(const Model& m, const RodMotion& rod, double t0, double t1) {
+  const RodMotion end = fly_rod(m, rod, t1 - t0);
+  NextContact next;
+  for (int k = 0; k < int(m.rod.radius.size()); ++k) {
+    for (const double side : {1.0, -1.0}) {
+      if (side < 0 && !m.lid)
+        continue;
+      const SpherePlate p{k, side};
+      const double g1 = plate_gap(m, end, t1, p);
+      if (g1 >= 0)
+        continue;
+      const double g0 = plate_gap(m, rod, t0, p);
+      if (g0 < -kRoundoff || (g0 < 0 && plate_gap_rate(m, rod, t0, p) >= 0))
+        return {true, true, t0, p};
+      const double t = g0 <= 0 ? t0 : contact_time(m, rod, t0, t1, g0, g1, p);
+      if (!next.found || t < next.time)
+        next = {true, false, t, p};
+    }
+  }
+  return next;
+}
+
+RodMotion rod_motion(const State& s, std::size_t r) {
+  return {s.rods.position[r], s.rods.velocity[r], s.rods.axis[r], s.rods.angular_velocity[r]};
+}
+
+void set_rod_motion(State& s, std::size_t r, const RodMotion& rod) {
+  s.rods.position[r] = rod.position;
+  s.rods.velocity[r] = rod.velocity;
+  s.rods.axis[r] = rod.axis;
+  s.rods.angular_velocity[r] = rod.angular_velocity;
+}
+
+// Sphere p.k of rod r (in state) touching its plate at time t, with surface gap `gap`.
+Contact rod_plate_contact(const Model& m, const State& s, std::size_t r, SpherePlate p, double t,
+                          double gap) {
+  const std::size_t per_rod = m.rod.radius.size();
+  const Vec3 centre = s.rods.position[r] + m.rod.offset[std::size_t(p.k)] * s.rods.axis[r];
+  const double plate_z = m.base_height(t) + (p.side > 0 ? 0 : m.gap);
+  return {p.side > 0 ? ContactKind::base : ContactKind::lid,
+          std::int32_t(r * per_rod + std::size_t(p.k)),
+          -1,
+          std::int32_t(r),
+          -1,
+          Vec3(0, 0, p.side),
+          Vec3(centre.x(), centre.y(), plate_z),
+          gap,
+          m.rod_plate,
+          Vec3::Zero()};
+}
+
+struct InTime {
+  SolverWorkspace& solver;
+  NoiseScratch& noise;
+  RodImpactScratch& scratch;
+  SolveReport& report;
+};
+
+// Solves the impact of contact `p` of rod r, in state at time t, as solve_contacts solves a
+// contact alone in its island, and gives it its noise kick.
+void solve_impact(const Model& m, State& s, std::size_t r, SpherePlate p, double t, InTime& in) {
+  in.scratch.one.assign(1, rod_plate_contact(m, s, r, p, t, 0.0));
+  in.scratch.one_order.index.assign(1, 0);
+  in.scratch.one_order.isolated = 0;
+  const SolveReport impact =
+      solve_contacts(m, s, in.scratch.one, in.scratch.one_order, m.base_velocity(t), in.solver);
+  in.report.sweeps = std::max(in.report.sweeps, impact.sweeps);
+  in.report.unresolved += impact.unresolved;
+  in.report.energy_clamps += impact.energy_clamps;
+  s.work.coulomb_fallbacks += impact.coulomb_fallbacks;
+  s.work.noise_draws +=
+      apply_plate_noise(m, s, in.scratch.one, in.solver.approach_speed, in.noise);
+  ++s.work.rod_impacts_in_time;
+}
+
+// Redoes rod r's step from its start (rod_impacts.hpp); returns whether an impact was solved in
+// time (otherwise the rod is left exactly as it was).
+bool redo_step(const Model& m, State& s, std::size_t r, InTime& in) {
+  const double t_end = s.time, t_start = double(s.step - 1) * m.dt;
+  RodMotion rod = fly_rod(m, rod_motion(s, r), t_start - t_end);
+  double t = t_start;
+  int impacts = 0;
+  for (;; ++impacts) {
+    const NextContact next = next_contact(m, rod, t, t_end);
+    if (next.found && !next.leave && impacts == kMaxImpactsPerStep)
+      ++s.work.rod_impact_caps;
+    if (!next.found || next.leave || impacts == kMaxImpactsPerStep)
+      break;
+    const RodMotion at = fly_rod(m, rod, next.time - t);
+    if (!(-plate_gap_rate(m, at, next.time, next.plate) > m.restitution_threshold))
+      break; // resting contact: the end-of-step solver's
+    set_rod_motion(s, r, at);
+    solve_impact(m, s, r, next.plate, next.time, in);
+    rod = rod_motion(s, r);
+    t = next.time;
+  }
+  if (impacts > 0)
+    set_rod_motion(s, r, fly_rod(m, rod, t_end - t));
+  return impacts > 0;
+}
+
+// How much a rod sphere's approach to a plate can change within one step (mm/s): the relative
+// acceleration is at most gravity, the plate's peak acceleration and the sphere's rotational
+// acceleration; for a torque-free symmetric top its centripetal and its precession parts are each
+// at most |w|^2 |offset|.
+double approach_change_bound(const Model& m, const RodMotion& rod) {
+  const double reach = std::max(std::abs(m.rod.offset.front()), std::abs(m.rod.offset.back()));
+  const double accel = m.gravity + m.amplitude * m.omega() * m.omega() +
+                       2 * rod.angular_velocity.squaredNorm() * reach;
+  return accel * m.dt * kBoundMargin;
+}
+
+// The contacts of rod r's pose in state at the end of the step.
+void add_plate_contacts(const Model& m, const State& s, std::size_t r, std::vector<Contact>& out) {
+  const RodMotion rod = rod_motion(s, r);
+  for (int k = 0; k < int(m.rod.radius.size()); ++k)
+    for (const double side : {1.0, -1.0}) {
+      if (side < 0 && !m.lid)
+        continue;
+      const double gap = plate_gap(m, rod, s.time, {k, side});
+      if (gap < 0)
+        out.push_back(rod_plate_contact(m, s, r, {k, side}, s.time, gap));
+    }
+}
+
+} // namespace
+
+void solve_rod_impacts_in_time(const Model& m, State& s, std::vector<Contact>& contacts,
+                               ContactOrder& order, ContactScratch& contact_scratch,
+                               SolverWorkspace& solver, NoiseScratch& noise,
+                               RodImpactScratch& scratch, SolveReport& report) {
+  using Mark = RodImpactScratch::Mark;
+  std::vector<Mark>& mark = scratch.mark;
+  std::vector<int>& marked = scratch.marked;
+  mark.resize(m.rod_count, Mark::none);
+  marked.clear();
+  auto set = [&](int body, Mark value) {
+    if (body < 0 || !is_rod(m, body) || mark[std::size_t(body)] == Mark::other)
+      return;
+    if (mark[std::size_t(body)] == Mark::none)
+      marked.push_back(body);
+    if (value > mark[std::size_t(body)])
+      mark[std::size_t(body)] = value;
+  };
+  for (const Contact& c : contacts) {
+    if (c.kind != ContactKind::base && c.kind != ContactKind::lid) {
+      set(c.body_a, Mark::other);
+      set(c.body_b, Mark::other);
+    } else if (is_rod(m, c.body_a)) {
+      const int k = c.sphere_a - c.body_a * int(m.rod.radius.size());
+      const SpherePlate p{k, c.kind == ContactKind::base ? 1.0 : -1.0};
+      const RodMotion rod = rod_motion(s, std::size_t(c.body_a));
+      const double approach = -plate_gap_rate(m, rod, s.time, p);
+      set(c.body_a, approach + approach_change_bound(m, rod) > m.restitution_threshold
+                        ? Mark::impact
+                        : Mark::resting);
+    }
+  }
+  InTime in{solver, noise, scratch, report};
+  bool any = false;
+  for (const int r : marked)
+    if (mark[std::size_t(r)] == Mark::impact && redo_step(m, s, std::size_t(r), in)) {
+      mark[std::size_t(r)] = Mark::redone;
+      any = true;
+    }
+  if (any) {
+    scratch.kept.clear();
+    for (const Contact& c : contacts)
+      if (!is_rod(m, c.body_a) || mark[std::size_t(c.body_a)] != Mark::redone)
+        scratch.kept.push_back(c);
+    for (const int r : marked)
+      if (mark[std::size_t(r)] == Mark::redone)
+        add_plate_contacts(m, s, std::size_t(r), scratch.kept);
+    contacts.swap(scratch.kept);
+    order_contacts(m, contacts, order, contact_scratch);
+  }
+  for (const int r : marked)
+    mark[std::size_t(r)] = Mark::none;
+}
+
+} // namespace rodbead

@@ -1,0 +1,61 @@
+#pragma once
+// Rod-plate impacts solved at their own time (solver.late_impacts = "time_of_impact").
+//
+// A time-driven step finds an impact at the end of the step in which it happened, up to dt late.
+// "first_order" (wall_impact, contact_solver.hpp) corrects the plate's velocity for that lateness
+// to first order in it, but the rods' long-time choice between their head-first and tail-first
+// bouncing cycles still depends on dt and on how the lateness is treated (docs/ACCURACY.md
+// (iv f)). This stage removes the lateness where that is cheap: for a rod that touches nothing
+// but the plates in the step (most of the flock's rod contacts; every contact of a rod alone).
+// Such a rod's step is redone from its start as an event-driven segment:
+//   1. the rod is flown back to the start of the step (free flight is exact, free_flight.hpp);
+//   2. for each of its sphere-plate pairs whose gap is negative at the end of the remaining
+//      flight, the time the gap g(t) reaches zero is found: g is smooth (ballistic centre,
+//      torque-free rotation, the plate's cosine), and safeguarded Newton on a sign bracket finds
+//      its root to 1e-14 mm; the earliest root is the next impact;
+//   3. if the sphere approaches faster than the restitution threshold there (a real impact),
+//      the impact is solved at that pose, against the plate's velocity then, by the solver's own
+//      law for a contact alone (contact_solver.cpp: exact Coulomb, restitution, energy guard),
+//      and it gets its noise kick (plate_noise.hpp); the search goes on from that time;
+//   4. otherwise (a resting contact, or a sphere that already overlaps at the start of the
+//      segment), or after kMaxImpactsPerStep impacts (counted: WorkCounters::rod_impact_caps),
+//      the rod flies to the end of the step, and the overlaps it has there are left to the
+//      end-of-step solver, as with "first_order" (resting contacts are perfectly inelastic at the
+//      plate's velocity now).
+// A rod whose step saw an impact in time gets, in the step's contact list, the contacts of its
+// new pose in place of those it was found with; a rod without one is left exactly as it was.
+// A rod that also touches a bead, a rod or a side wall keeps the first-order treatment, as do
+// beads: an island of several bodies would need all of them rewound together.
+#include <cstdint>
+#include <vector>
+
+#include "contact_solver.hpp"
+#include "contacts.hpp"
+#include "plate_noise.hpp"
+
+namespace rodbead {
+
+inline constexpr int kMaxImpactsPerStep = 8;
+
+struct RodImpactScratch {
+  // Per rod, what its contacts this step are: none; plate contacts, all approaching too slowly
+  // for an impact to have happened within the step (resting); at least one that could be an
+  // impact; a contact with something other than a plate. Then: redone, with an impact in time.
+  enum class Mark : std::uint8_t { none, resting, impact, other, redone };
+  std::vector<Mark> mark;  // none between steps
+  std::vector<int> marked; // the rods marked this step
+  std::vector<Contact> kept, one;
+  ContactOrder one_order;
+};
+
+// Redoes the step of every rod whose contacts in `contacts` are all plate contacts, one of them
+// approaching fast enough that it could have been an impact within the step, as above (the others
+// could not have changed);
+// replaces the redone rods' contacts and refreshes `order`. The impacts' solver reports are
+// added to `report`, their work to state.work.
+void solve_rod_impacts_in_time(const Model& model, State& state, std::vector<Contact>& contacts,
+                               ContactOrder& order, ContactScratch& contact_scratch,
+                               SolverWorkspace& solver, NoiseScratch& noise,
+                               RodImpactScratch& scratch, SolveReport& report);
+
+} // namespace rodbead
