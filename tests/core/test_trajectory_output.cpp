@@ -544,6 +544,15 @@ TEST_F(Trajectory, ResumedRunIsBitwiseTheUninterruptedRun) {
   EXPECT_GT(largest, 0.0);
 }
 
+TEST_F(Trajectory, ResumedRunWithImpactsInTimeIsBitwise) {
+  // solver.late_impacts = "time_of_impact" redoes a rod's step from the state alone
+  // (core/src/rod_impacts.hpp): a resumed run continues bitwise, noise kicks included.
+  json s = restart_scene();
+  s["solver"] = {{"late_impacts", "time_of_impact"}};
+  const std::string whole = run(s, "whole.h5");
+  expect_resumed_run_is_bitwise(*this, s, whole);
+}
+
 TEST_F(Trajectory, ResumedBedWithRidingBeadsIsBitwise) {
   // Beads resting on the vibrating base ride (core/src/neighbour_list.hpp) for half of every
   // period, and a run resumed from a checkpoint starts with no riders: frames every 3 ms over
