@@ -8,7 +8,8 @@
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
 # solver_starts rods_probes rods_long late late_long late_lone late_lone_in_time
-# late_lone_in_time_fine late_lone_eps late_escape
+# late_lone_in_time_fine late_lone_eps late_escape late_escape_in_time late_long_in_time
+# flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
@@ -94,6 +95,11 @@ for section in "${sections[@]}"; do
         ((seed > 40)) && [[ $dt == *e-5 ]] && continue
         run flock_dt_starts_first_order flock --independent --dt "$dt" --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3; done; done ;;
+    flock_dt_starts_in_time)  # (iv f): the protocol of flock_dt_starts_first_order with
+      # late_impacts = time_of_impact: seeds 1-40 at 5, 2.5 and 1.25 us (~15 CPU min at 8bf2d0c)
+      for ((seed = 1; seed <= 40; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6; do
+        run flock_dt_starts_in_time flock --independent --dt "$dt" --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3 --set solver.late_impacts=time_of_impact; done; done ;;
     rods_starts_first_order)  # (iv e): rods_starts with first_order: seeds 1-160 at 2.5 and
       # 1.25 us, 1-40 at 5 us, 1-20 at 0.625 and 0.3125 us (~35 CPU min at 3863f8f)
       for ((seed = 1; seed <= 160; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do
@@ -137,6 +143,19 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 8; ++seed)); do for dt in "${steps[@]}"; do
         run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 \
           --transient 0 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=time_of_impact
+      done; done ;;
+    late_escape_in_time)  # (iv f): late_escape with time_of_impact after the same transient
+      # (~11 CPU min at 8bf2d0c)
+      for seed in 3 6 8; do for dt in 6.25e-7 1.25e-6 2.5e-6 5e-6; do
+        run late_escape_in_time flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
+          --transient 7 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=time_of_impact \
+          "${tail_first_start[@]}" --transient-set solver.late_impacts=first_order
+      done; done ;;
+    late_long_in_time)  # (iv f): late_long's rods alone with time_of_impact, seeds 1-4 at 5, 2.5
+      # and 1.25 us (~21 CPU min at 8bf2d0c)
+      for ((seed = 1; seed <= 4; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6; do
+        run late_long_in_time flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set solver.late_impacts=time_of_impact
       done; done ;;
     late_lone_eps)  # (iv f): the lone rod of late_lone at eps = 0.1 /mm over 16 s, seeds 1-8 at 5,
       # 2.5, 1.25, 0.625 and 0.3125 us (~20 CPU min at 95a36c3)

@@ -322,3 +322,48 @@ late_tables() {
   late_tables "(iv f) The rods alone over 32 s from a random start (end_of_step), 4 s columns" "$d/late_long_end_of_step.jsonl" 4
 [[ ! -s $d/late_lone.jsonl ]] ||
   late_tables "(iv f) One rod alone over 32 s from a random start (first_order), 4 s columns" "$d/late_lone.jsonl" 4
+# (iv f) a lone rod's switches between its cycles: each --block counted tail first when more than
+# half of its samples are; per dt, over all starts, the time tail first and the switches per
+# second spent in the cycle left; switch_table HEADING FILE...
+switch_table() {
+  local heading=$1
+  shift
+  echo
+  echo "### $heading"
+  echo
+  echo "| dt (us) | starts | time tail first | head -> tail (events / s head first) | tail -> head (events / s tail first) |"
+  echo "|---|---|---|---|---|"
+  cat "$@" | jq -s -r '
+    def flags: .rod_reversed_blocks | map(. > 0.5);
+    def switches($from): [range(1; length) as $i | select(.[$i - 1] == $from and .[$i] != $from)] | length;
+    group_by(.dt) | sort_by(-.[0].dt) | .[] | . as $g | ($g[0].block) as $block
+    | ($g | map(flags)) as $runs
+    | ($runs | map(map(select(.)) | length) | add) as $tail
+    | ($runs | map(length) | add) as $all
+    | ($runs | map(switches(false)) | add) as $enter | ($runs | map(switches(true)) | add) as $leave
+    | "| \($g[0].dt * 1e6) | \($g | length) | \($tail * 100 / $all | round) % | \($enter) / \(($all - $tail) * $block) | \($leave) / \($tail * $block) |"'
+}
+[[ ! -s $d/late_lone.jsonl ]] ||
+  switch_table "(iv f) One rod alone: switches between the cycles (first_order)" "$d/late_lone.jsonl"
+[[ ! -s $d/late_lone_in_time.jsonl ]] ||
+  switch_table "(iv f) One rod alone: switches between the cycles (time_of_impact)" \
+    "$d"/late_lone_in_time*.jsonl
+# (iv f) from the same tail-first states (late_escape*): per dt, per seed, the time tail first and
+# the first exit from the tail-first cycle (the start of the first --block counted head first);
+# escape_table HEADING FILE
+escape_table() {
+  echo
+  echo "### $1"
+  echo
+  echo "| dt (us) | time tail first (seeds) | first exit (s) |"
+  echo "|---|---|---|"
+  jq -s -r '
+    def flags: .rod_reversed_blocks | map(. > 0.5);
+    def first_exit: (flags | index(false)) as $i | if $i == null then "none" else ($i * .block | tostring) end;
+    group_by(.dt) | sort_by(.[0].dt) | .[] | sort_by(.sets | map(select(startswith("seed="))) | join(""))
+    | "| \(.[0].dt * 1e6) | \(map(.rod_reversed_fraction * 100 | round | tostring) | join(", ")) % | \(map(first_exit) | join(", ")) |"' "$2"
+}
+[[ ! -s $d/late_escape.jsonl ]] ||
+  escape_table "(iv f) From the same tail-first states (first_order)" "$d/late_escape.jsonl"
+[[ ! -s $d/late_escape_in_time.jsonl ]] ||
+  escape_table "(iv f) From the same tail-first states (time_of_impact)" "$d/late_escape_in_time.jsonl"
