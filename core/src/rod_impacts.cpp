@@ -35,41 +35,47 @@ double plate_gap_rate(const Model& m, const RodMotion& rod, double t, SpherePlat
   return p.side * (u - m.base_velocity(t));
 }
 
-// The time in [t0, t1] at which the gap reaches zero, the rod flying from `rod` at t0, where
-// g(t0) = g0 >= 0 > g(t1) = g1: safeguarded Newton, kept inside the sign bracket (bisection
-// where it would leave it), stopped at |g| <= 1e-14 mm or a bracket of round-off width.
-double contact_time(const Model& m, const RodMotion& rod, double t0, double t1, double g0,
-                    double g1, SpherePlate p) {
+// Where a gap reaches zero: the time, and the gap's rate there (mm/s, negative approaching).
+struct Root {
+  double time, rate;
+};
+
+// The root in [t0, t1] of the gap, the rod flying from `rod` at t0, where g(t0) = g0 >= 0 >
+// g(t1) = g1: safeguarded Newton, kept inside the sign bracket (bisection where it would leave
+// it), stopped at |g| <= 1e-14 mm or a bracket of round-off width.
+Root contact_time(const Model& m, const RodMotion& rod, double t0, double t1, double g0, double g1,
+                  SpherePlate p) {
   double lo = t0, hi = t1;
   double t = t0 + (t1 - t0) * g0 / (g0 - g1);
   for (int iteration = 0; iteration < 60; ++iteration) {
     const RodMotion at = fly_rod(m, rod, t - t0);
-    const double g = plate_gap(m, at, t, p);
+    const double g = plate_gap(m, at, t, p), rate = plate_gap_rate(m, at, t, p);
     if (std::abs(g) <= 1e-14)
-      return t;
+      return {t, rate};
     (g > 0 ? lo : hi) = t;
     if (hi - lo <= 1e-15 * t1)
-      return hi;
-    const double rate = plate_gap_rate(m, at, t, p);
+      return {hi, rate};
     double next = rate < 0 ? t - g / rate : -1;
     if (!(next > lo && next < hi))
       next = 0.5 * (lo + hi);
     t = next;
   }
-  return hi;
+  return {hi, plate_gap_rate(m, fly_rod(m, rod, hi - t0), hi, p)};
 }
 
-// The next contact of the rod in (t0, t1]: `found` false when none; `leave` when it is one the
-// end-of-step solver takes (a sphere already overlapping at t0).
-struct NextContact {
-  bool found = false, leave = false;
+// The rod's next impact in (t0, t1]: the earliest time at which a sphere that is clear of its
+// plate at t0 reaches it approaching faster than the restitution threshold. A sphere already
+// on its plate at t0, or reaching it slower, is a resting contact: left to the solve at the end
+// of the (sub-)step.
+struct NextImpact {
+  bool found = false;
   double time = 0;
   SpherePlate plate{0, 0};
 };
 
-NextContact next_contact(const Model& m, const RodMotion& rod, double t0, double t1) {
+NextImpact next_impact(const Model& m, const RodMotion& rod, double t0, double t1) {
   const RodMotion end = fly_rod(m, rod, t1 - t0);
-  NextContact next;
+  NextImpact next;
   for (int k = 0; k < int(m.rod.radius.size()); ++k) {
     for (const double side : {1.0, -1.0}) {
       if (side < 0 && !m.lid)
@@ -79,11 +85,11 @@ NextContact next_contact(const Model& m, const RodMotion& rod, double t0, double
       if (g1 >= 0)
         continue;
       const double g0 = plate_gap(m, rod, t0, p);
-      if (g0 < -kRoundoff || (g0 < 0 && plate_gap_rate(m, rod, t0, p) >= 0))
-        return {true, true, t0, p};
-      const double t = g0 <= 0 ? t0 : contact_time(m, rod, t0, t1, g0, g1, p);
-      if (!next.found || t < next.time)
-        next = {true, false, t, p};
+      if (g0 < 0)
+        continue;
+      const Root root = contact_time(m, rod, t0, t1, g0, g1, p);
+      if (-root.rate > m.restitution_threshold && (!next.found || root.time < next.time))
+        next = {true, root.time, p};
     }
   }
   return next;
@@ -121,9 +127,31 @@ Contact rod_plate_contact(const Model& m, const State& s, std::size_t r, SphereP
 struct InTime {
   SolverWorkspace& solver;
   NoiseScratch& noise;
+  ProjectionWorkspace& projection;
   RodImpactScratch& scratch;
   SolveReport& report;
 };
+
+void add(SolveReport& sum, State& s, const SolveReport& part) {
+  sum.sweeps = std::max(sum.sweeps, part.sweeps);
+  sum.unresolved += part.unresolved;
+  sum.energy_clamps += part.energy_clamps;
+  s.work.coulomb_fallbacks += part.coulomb_fallbacks;
+}
+
+// The contacts of rod r's pose in state at time t.
+void add_plate_contacts(const Model& m, const State& s, std::size_t r, double t,
+                        std::vector<Contact>& out) {
+  const RodMotion rod = rod_motion(s, r);
+  for (int k = 0; k < int(m.rod.radius.size()); ++k)
+    for (const double side : {1.0, -1.0}) {
+      if (side < 0 && !m.lid)
+        continue;
+      const double gap = plate_gap(m, rod, t, {k, side});
+      if (gap < 0)
+        out.push_back(rod_plate_contact(m, s, r, {k, side}, t, gap));
+    }
+}
 
 // Solves the impact of contact `p` of rod r, in state at time t, as solve_contacts solves a
 // contact alone in its island, and gives it its noise kick.
@@ -131,41 +159,68 @@ void solve_impact(const Model& m, State& s, std::size_t r, SpherePlate p, double
   in.scratch.one.assign(1, rod_plate_contact(m, s, r, p, t, 0.0));
   in.scratch.one_order.index.assign(1, 0);
   in.scratch.one_order.isolated = 0;
-  const SolveReport impact =
-      solve_contacts(m, s, in.scratch.one, in.scratch.one_order, m.base_velocity(t), in.solver);
-  in.report.sweeps = std::max(in.report.sweeps, impact.sweeps);
-  in.report.unresolved += impact.unresolved;
-  in.report.energy_clamps += impact.energy_clamps;
-  s.work.coulomb_fallbacks += impact.coulomb_fallbacks;
-  s.work.noise_draws +=
-      apply_plate_noise(m, s, in.scratch.one, in.solver.approach_speed, in.noise);
+  add(in.report, s,
+      solve_contacts(m, s, in.scratch.one, in.scratch.one_order, m.base_velocity(t), in.solver));
+  s.work.noise_draws += apply_plate_noise(m, s, in.scratch.one, in.solver.approach_speed, in.noise);
   ++s.work.rod_impacts_in_time;
 }
 
-// Redoes rod r's step from its start (rod_impacts.hpp); returns whether an impact was solved in
-// time (otherwise the rod is left exactly as it was).
+// The rod's plate contacts at time t (rod in state) solved, as the end-of-step solver solves
+// them, against the plates' velocity then, and their overlap projected away: the end of a
+// sub-step. Returns whether there was any.
+bool rest_on_plates(const Model& m, State& s, std::size_t r, double t, InTime& in) {
+  std::vector<Contact>& contacts = in.scratch.one;
+  contacts.clear();
+  add_plate_contacts(m, s, r, t, contacts);
+  if (contacts.empty())
+    return false;
+  for (Contact& c : contacts)
+    c.gap = 0; // solved at its time: no lateness (wall_impact) to correct for
+  ContactOrder& order = in.scratch.one_order;
+  order.isolated = 0;
+  order.index.resize(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    order.index[i] = std::int32_t(i);
+  add(in.report, s, solve_contacts(m, s, contacts, order, m.base_velocity(t), in.solver));
+  s.work.noise_draws += apply_plate_noise(m, s, contacts, in.solver.approach_speed, in.noise);
+  const double base_z = m.base_height(t);
+  project_overlaps(m, s, contacts, order, base_z, base_z + m.gap, m.position_sweeps, in.projection);
+  return true;
+}
+
+// Redoes rod r's step from its start (rod_impacts.hpp) in m.rod_plate_substeps sub-steps;
+// returns whether anything was solved (otherwise the rod is left exactly as it was).
 bool redo_step(const Model& m, State& s, std::size_t r, InTime& in) {
   const double t_end = s.time, t_start = double(s.step - 1) * m.dt;
-  RodMotion rod = fly_rod(m, rod_motion(s, r), t_start - t_end);
+  const int substeps = m.rod_plate_substeps;
+  const RodMotion original = rod_motion(s, r);
+  RodMotion rod = fly_rod(m, original, t_start - t_end);
   double t = t_start;
   int impacts = 0;
-  for (;; ++impacts) {
-    const NextContact next = next_contact(m, rod, t, t_end);
-    if (next.found && !next.leave && impacts == kMaxImpactsPerStep)
-      ++s.work.rod_impact_caps;
-    if (!next.found || next.leave || impacts == kMaxImpactsPerStep)
-      break;
-    const RodMotion at = fly_rod(m, rod, next.time - t);
-    if (!(-plate_gap_rate(m, at, next.time, next.plate) > m.restitution_threshold))
-      break; // resting contact: the end-of-step solver's
-    set_rod_motion(s, r, at);
-    solve_impact(m, s, r, next.plate, next.time, in);
-    rod = rod_motion(s, r);
-    t = next.time;
+  bool changed = false;
+  for (int j = 1; j <= substeps; ++j) {
+    const double t_sub = j == substeps ? t_end : t_start + m.dt * j / substeps;
+    for (NextImpact next; impacts < kMaxImpactsPerStep; ++impacts) {
+      next = next_impact(m, rod, t, t_sub);
+      if (!next.found)
+        break;
+      set_rod_motion(s, r, fly_rod(m, rod, next.time - t));
+      solve_impact(m, s, r, next.plate, next.time, in);
+      rod = rod_motion(s, r);
+      t = next.time;
+      changed = true;
+    }
+    rod = fly_rod(m, rod, t_sub - t);
+    t = t_sub;
+    if (j < substeps) {
+      set_rod_motion(s, r, rod);
+      changed |= rest_on_plates(m, s, r, t, in);
+      rod = rod_motion(s, r);
+    }
   }
-  if (impacts > 0)
-    set_rod_motion(s, r, fly_rod(m, rod, t_end - t));
-  return impacts > 0;
+  s.work.rod_impact_caps += impacts == kMaxImpactsPerStep;
+  set_rod_motion(s, r, changed ? rod : original);
+  return changed;
 }
 
 // How much a rod sphere's approach to a plate can change within one step (mm/s): the relative
@@ -179,25 +234,13 @@ double approach_change_bound(const Model& m, const RodMotion& rod) {
   return accel * m.dt * kBoundMargin;
 }
 
-// The contacts of rod r's pose in state at the end of the step.
-void add_plate_contacts(const Model& m, const State& s, std::size_t r, std::vector<Contact>& out) {
-  const RodMotion rod = rod_motion(s, r);
-  for (int k = 0; k < int(m.rod.radius.size()); ++k)
-    for (const double side : {1.0, -1.0}) {
-      if (side < 0 && !m.lid)
-        continue;
-      const double gap = plate_gap(m, rod, s.time, {k, side});
-      if (gap < 0)
-        out.push_back(rod_plate_contact(m, s, r, {k, side}, s.time, gap));
-    }
-}
-
 } // namespace
 
 void solve_rod_impacts_in_time(const Model& m, State& s, std::vector<Contact>& contacts,
                                ContactOrder& order, ContactScratch& contact_scratch,
                                SolverWorkspace& solver, NoiseScratch& noise,
-                               RodImpactScratch& scratch, SolveReport& report) {
+                               ProjectionWorkspace& projection, RodImpactScratch& scratch,
+                               SolveReport& report) {
   using Mark = RodImpactScratch::Mark;
   std::vector<Mark>& mark = scratch.mark;
   std::vector<int>& marked = scratch.marked;
@@ -225,10 +268,12 @@ void solve_rod_impacts_in_time(const Model& m, State& s, std::vector<Contact>& c
                         : Mark::resting);
     }
   }
-  InTime in{solver, noise, scratch, report};
+  InTime in{solver, noise, projection, scratch, report};
   bool any = false;
   for (const int r : marked)
-    if (mark[std::size_t(r)] == Mark::impact && redo_step(m, s, std::size_t(r), in)) {
+    if ((mark[std::size_t(r)] == Mark::impact ||
+         (mark[std::size_t(r)] == Mark::resting && m.rod_plate_substeps > 1)) &&
+        redo_step(m, s, std::size_t(r), in)) {
       mark[std::size_t(r)] = Mark::redone;
       any = true;
     }
@@ -239,7 +284,7 @@ void solve_rod_impacts_in_time(const Model& m, State& s, std::vector<Contact>& c
         scratch.kept.push_back(c);
     for (const int r : marked)
       if (mark[std::size_t(r)] == Mark::redone)
-        add_plate_contacts(m, s, std::size_t(r), scratch.kept);
+        add_plate_contacts(m, s, std::size_t(r), s.time, scratch.kept);
     contacts.swap(scratch.kept);
     order_contacts(m, contacts, order, contact_scratch);
   }

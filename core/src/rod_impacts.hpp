@@ -9,23 +9,27 @@
 // but the plates in the step (most of the flock's rod contacts; every contact of a rod alone).
 // Such a rod's step is redone from its start as an event-driven segment:
 //   1. the rod is flown back to the start of the step (free flight is exact, free_flight.hpp);
-//   2. for each of its sphere-plate pairs whose gap is negative at the end of the remaining
-//      flight, the time the gap g(t) reaches zero is found: g is smooth (ballistic centre,
+//   2. for each of its sphere-plate pairs that is clear at the start of the segment and overlaps
+//      at its end, the time the gap g(t) reaches zero is found: g is smooth (ballistic centre,
 //      torque-free rotation, the plate's cosine), and safeguarded Newton on a sign bracket finds
-//      its root to 1e-14 mm; the earliest root is the next impact;
-//   3. if the sphere approaches faster than the restitution threshold there (a real impact),
-//      the impact is solved at that pose, against the plate's velocity then, by the solver's own
-//      law for a contact alone (contact_solver.cpp: exact Coulomb, restitution, energy guard),
-//      and it gets its noise kick (plate_noise.hpp); the search goes on from that time;
-//   4. otherwise (a resting contact, or a sphere that already overlaps at the start of the
-//      segment), or after kMaxImpactsPerStep impacts (counted: WorkCounters::rod_impact_caps),
-//      the rod flies to the end of the step, and the overlaps it has there are left to the
-//      end-of-step solver, as with "first_order" (resting contacts are perfectly inelastic at the
-//      plate's velocity now).
-// A rod whose step saw an impact in time gets, in the step's contact list, the contacts of its
-// new pose in place of those it was found with; a rod without one is left exactly as it was.
-// A rod that also touches a bead, a rod or a side wall keeps the first-order treatment, as do
-// beads: an island of several bodies would need all of them rewound together.
+//      its root to 1e-14 mm; the earliest root at which the sphere approaches faster than the
+//      restitution threshold is the next impact;
+//   3. that impact is solved at that pose, against the plate's velocity then, by the solver's
+//      own law for a contact alone (contact_solver.cpp: exact Coulomb, restitution, energy
+//      guard), and gets its noise kick (plate_noise.hpp); the search goes on from that time, up
+//      to kMaxImpactsPerStep impacts per step (WorkCounters::rod_impact_caps counts the steps
+//      that reach it);
+//   4. a sphere already on its plate, or reaching it slower than the threshold, is in resting
+//      (sustained) contact: it is solved at the end of the segment as every resting contact is
+//      (perfectly inelastic at the plate's velocity then, the overlap projected away). With
+//      solver.rod_plate_substeps = n > 1 the step is n such segments, each ending with that
+//      solve (rest_on_plates), and the last one left to the end-of-step solver: sustained
+//      contact, first order in the step, is then solved as a step of dt / n would solve it
+//      (tests/core/test_rod_impacts.cpp).
+// A rod whose step saw an impact in time, or a sub-step's solve, gets, in the step's contact list,
+// the contacts of its new pose in place of those it was found with; any other rod is left
+// exactly as it was. A rod that also touches a bead, a rod or a side wall keeps the first-order
+// treatment, as do beads: an island of several bodies would need all of them rewound together.
 #include <cstdint>
 #include <vector>
 
@@ -48,14 +52,15 @@ struct RodImpactScratch {
   ContactOrder one_order;
 };
 
-// Redoes the step of every rod whose contacts in `contacts` are all plate contacts, one of them
-// approaching fast enough that it could have been an impact within the step, as above (the others
-// could not have changed);
-// replaces the redone rods' contacts and refreshes `order`. The impacts' solver reports are
-// added to `report`, their work to state.work.
+// Redoes the step of every rod whose contacts in `contacts` are all plate contacts, as above:
+// with one sub-step only the rods with a contact approaching fast enough that it could have been
+// an impact within the step (no other rod could change), with sub-steps every such rod. Replaces
+// the redone rods' contacts and refreshes `order`; the solver reports are added to `report`,
+// their work to state.work.
 void solve_rod_impacts_in_time(const Model& model, State& state, std::vector<Contact>& contacts,
                                ContactOrder& order, ContactScratch& contact_scratch,
                                SolverWorkspace& solver, NoiseScratch& noise,
-                               RodImpactScratch& scratch, SolveReport& report);
+                               ProjectionWorkspace& projection, RodImpactScratch& scratch,
+                               SolveReport& report);
 
 } // namespace rodbead

@@ -262,6 +262,16 @@ const std::vector<Key>& schema() {
        "",
        "a plate impact found at the end of its step is solved then, as it happened to first "
        "order, or (a rod touching only the plates) at its root-found time (docs/physics.md)"},
+      {"/solver/rod_plate_substeps",
+       Kind::integer,
+       1,
+       1,
+       64,
+       false,
+       {},
+       "1",
+       "with late_impacts = time_of_impact: the resting contacts of a rod touching only the plates "
+       "solved at this many sub-steps of each step (docs/physics.md)"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;
@@ -510,9 +520,13 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   m.velocity_tolerance = num(scene, "/solver/velocity_tolerance");
   m.neighbour_skin = num(scene, "/solver/neighbour_skin");
   const std::string late = scene.at("solver").at("late_impacts");
-  m.late_impacts = late == "end_of_step"    ? LateImpacts::end_of_step
+  m.late_impacts = late == "end_of_step"   ? LateImpacts::end_of_step
                    : late == "first_order" ? LateImpacts::first_order
                                            : LateImpacts::time_of_impact;
+  m.rod_plate_substeps = scene.at("solver").at("rod_plate_substeps").get<int>();
+  if (m.rod_plate_substeps > 1 && m.late_impacts != LateImpacts::time_of_impact)
+    fail(source, "/solver/rod_plate_substeps",
+         "sub-steps need /solver/late_impacts = \"time_of_impact\"; allowed 1 otherwise");
   // A resting contact builds up at most (g + peak plate acceleration) dt of approach speed per
   // step; twice that separates resting contact from real impacts (tens of mm/s). Below
   // kThresholdStep the threshold stays that of kThresholdStep: it is part of the model (which

@@ -194,7 +194,7 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
     StageTimer t(times.solve, timed);
     if (m.late_impacts == LateImpacts::time_of_impact && m.rod_count)
       solve_rod_impacts_in_time(m, s, ws.contacts, ws.contact_order, ws.contact_scratch, ws.solver,
-                                ws.noise, ws.rod_impacts, report);
+                                ws.noise, ws.projection, ws.rod_impacts, report);
     const SolveReport general =
         solve_contacts(m, s, ws.contacts, ws.contact_order, m.base_velocity(s.time), ws.solver);
     report.sweeps = std::max(report.sweeps, general.sweeps);

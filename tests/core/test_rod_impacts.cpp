@@ -96,7 +96,8 @@ PlanarRod reference(const Model& m, PlanarRod r, double end, ImpactCount& count)
     r = at;
     impact(m, r, k, side);
     const bool tail = m.rod.offset[k] < 0;
-    ++(side > 0 ? (tail ? count.base_tail : count.base_head) : (tail ? count.lid_tail : count.lid_head));
+    ++(side > 0 ? (tail ? count.base_tail : count.base_head)
+                : (tail ? count.lid_tail : count.lid_head));
   }
 }
 
@@ -130,8 +131,7 @@ double engine_error(double dt, const char* late_impacts, double duration, const 
   const State& s = sim.state();
   const double theta = std::atan2(s.rods.axis[0].z(), s.rods.axis[0].x());
   return std::max({std::abs(s.rods.position[0].z() - ref.z),
-                   1e-3 * std::abs(s.rods.velocity[0].z() - ref.vz),
-                   std::abs(theta - ref.theta)});
+                   1e-3 * std::abs(s.rods.velocity[0].z() - ref.vz), std::abs(theta - ref.theta)});
 }
 
 } // namespace
@@ -221,9 +221,57 @@ TEST(RodImpacts, SpinningRodBetweenStillPlatesNeverGainsEnergy) {
   }
   std::printf("%llu impacts in time; energy %.3g -> %.3g; worst overlap %.3g d\n",
               (unsigned long long)sim.state().work.rod_impacts_in_time, start, last, worst_overlap);
-  // Measured: 11 impacts in time, the energy down to 0.55 of the start (sliding friction takes
+  // Measured: 32 impacts in time, the energy down to 0.55 of the start (sliding friction takes
   // the rest over the 0.1 s), overlaps 1e-16 d.
   EXPECT_GE(sim.state().work.rod_impacts_in_time, 5u);
   EXPECT_LT(last, 0.8 * start);
   EXPECT_LT(worst_overlap, 1e-3);
+}
+
+namespace {
+
+// A rod released from rest, tilted by theta0 with its tail end (sphere 0) on a still base, mu = 0:
+// it pivots down on that sphere in sustained contact, which does no work (the contact point moves
+// horizontally, the force is vertical), so the mechanical energy is conserved exactly until
+// another sphere touches. A step that solves the sustained contact by impulses and projections at
+// its end changes it, to first order in the step. Returns the relative energy change by the time
+// the axis has come down to 0.02 rad (all other spheres still clear of the base).
+double pivot_energy_change(double dt, int substeps) {
+  const Model m = model_with(
+      {{"rods", {{"count", 1}}},
+       {"plates", {{"amplitude", 0.0}, {"lid", false}}},
+       {"materials", {{"rod_plate", {{"mu", 0.0}}}}},
+       {"noise", {{"eps", 0.0}}},
+       {"solver", {{"late_impacts", "time_of_impact"}, {"rod_plate_substeps", substeps}}},
+       {"time", {{"dt", dt}}}});
+  const double theta0 = 0.25;
+  State s = rodbead::testing::empty_state(m);
+  s.rods.axis[0] = Vec3(std::cos(theta0), 0, std::sin(theta0));
+  s.rods.position[0] = Vec3(10, 10, m.rod.radius[0] - m.rod.offset[0] * std::sin(theta0));
+  auto energy = [&](const State& now) {
+    return rodbead::testing::rod_energy(m, now) + m.rod.mass * m.gravity * now.rods.position[0].z();
+  };
+  Simulator sim(m, s);
+  const double start = energy(sim.state());
+  while (sim.state().rods.axis[0].z() > std::sin(0.02))
+    sim.step();
+  return (energy(sim.state()) - start) / start;
+}
+
+} // namespace
+
+TEST(RodImpacts, SubStepsSolveSustainedContactAsASmallerStepWould) {
+  // The rod pivoting on its tail end (pivot_energy_change): the energy it gains by the time it
+  // has come down (zero in exact dynamics; the end-of-step projections lift it by m g dt^2-sized
+  // amounts, which the inelastic impulses do not quite take back) is first order in the step:
+  // measured 1.18e-6 of the start at 5 us and 1.47e-7 at 0.625 us (8.0 times less); with 8
+  // sub-steps at 5 us 1.47e-7, as at 0.625 us to three digits. So the sub-steps make the
+  // sustained contact what a step of dt / 8 makes it.
+  const double coarse = pivot_energy_change(5e-6, 1), fine = pivot_energy_change(6.25e-7, 1);
+  const double sub = pivot_energy_change(5e-6, 8);
+  std::printf("energy change: %.3g at 5 us, %.3g at 0.625 us, %.3g at 5 us with 8 sub-steps\n",
+              coarse, fine, sub);
+  EXPECT_LT(std::abs(coarse), 1e-5);
+  EXPECT_GT(std::abs(coarse / fine), 4); // first order: 8 expected
+  EXPECT_NEAR(sub / fine, 1, 0.1);
 }

@@ -66,6 +66,9 @@ struct Model {
   // default); or, for a rod touching nothing but the plates, at their own time
   // (core/src/rod_impacts.hpp), the others to first order.
   LateImpacts late_impacts = LateImpacts::first_order;
+  // With time_of_impact: the resting contacts of a rod touching only the plates are solved at
+  // this many sub-steps of its step (core/src/rod_impacts.hpp); 1 = at the end of the step.
+  int rod_plate_substeps = 1;
   // Validation only (not a scene key; tests set it): each step also tests every listed pair and
   // every sphere's walls, and counts in WorkCounters::schedule_misses the contacts that the
   // narrow phase's schedules skipped (always zero if the schedules are right). O(N) per step.

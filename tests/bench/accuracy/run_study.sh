@@ -8,8 +8,8 @@
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
 # solver_starts rods_probes rods_long late late_long late_lone late_lone_in_time
-# late_lone_in_time_fine late_lone_eps late_escape late_escape_in_time late_long_in_time
-# flock_dt_starts_in_time
+# late_lone_in_time_fine late_lone_substeps late_lone_eps late_escape late_escape_in_time
+# late_escape_substeps late_long_in_time flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
@@ -135,21 +135,30 @@ for section in "${sections[@]}"; do
         run late_lone flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 "${lone_rod[@]}"
       done; done ;;
-    late_lone_in_time|late_lone_in_time_fine)  # (iv f): late_lone with the lone rod's impacts
-      # solved at their own time (solver.late_impacts = time_of_impact), seeds 1-8 at 5, 2.5 and
-      # 1.25 us, and (_fine) at 0.625 us (~9 and ~10 CPU min)
-      steps=(5e-6 2.5e-6 1.25e-6)
-      [[ $section == late_lone_in_time_fine ]] && steps=(6.25e-7)
-      for ((seed = 1; seed <= 8; ++seed)); do for dt in "${steps[@]}"; do
-        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 \
-          --transient 0 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=time_of_impact
+    late_lone_in_time|late_lone_in_time_fine|late_lone_substeps)  # (iv f): late_lone with the
+      # lone rod's impacts solved at their own time (solver.late_impacts = time_of_impact), seeds
+      # 1-8 at 5, 2.5 and 1.25 us, (_fine) at 0.625 us, (_substeps) at 5 and 2.5 us with 8 and 4
+      # sub-steps (~9, ~10 and ~5 CPU min)
+      steps=(5e-6:1 2.5e-6:1 1.25e-6:1)
+      [[ $section == late_lone_in_time_fine ]] && steps=(6.25e-7:1)
+      [[ $section == late_lone_substeps ]] && steps=(5e-6:8 2.5e-6:4)
+      for ((seed = 1; seed <= 8; ++seed)); do for step in "${steps[@]}"; do
+        run "$section" flock --independent --dt "${step%:*}" --seeds $seed:$seed --seconds 32 \
+          --transient 0 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=time_of_impact \
+          --set solver.rod_plate_substeps="${step#*:}"
       done; done ;;
-    late_escape_in_time)  # (iv f): late_escape with time_of_impact after the same transient
-      # (~11 CPU min at 8bf2d0c)
+    late_escape_in_time|late_escape_substeps)  # (iv f): late_escape with time_of_impact after
+      # the same transient, at 0.625-5 us, and (_substeps) at 5 and 2.5 us with 8 and 4 sub-steps
+      # (~11 and ~4 CPU min)
       for seed in 3 6 8; do for dt in 6.25e-7 1.25e-6 2.5e-6 5e-6; do
-        run late_escape_in_time flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
+        substeps=1
+        if [[ $section == late_escape_substeps ]]; then
+          case $dt in 5e-6) substeps=8 ;; 2.5e-6) substeps=4 ;; *) continue ;; esac
+        fi
+        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 16 \
           --transient 7 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=time_of_impact \
-          "${tail_first_start[@]}" --transient-set solver.late_impacts=first_order
+          --set solver.rod_plate_substeps=$substeps "${tail_first_start[@]}" \
+          --transient-set solver.late_impacts=first_order --transient-set solver.rod_plate_substeps=1
       done; done ;;
     late_long_in_time)  # (iv f): late_long's rods alone with time_of_impact, seeds 1-4 at 5, 2.5
       # and 1.25 us (~21 CPU min at 8bf2d0c)
