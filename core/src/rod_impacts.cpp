@@ -64,9 +64,14 @@ Root contact_time(const Model& m, const RodMotion& rod, double t0, double t1, do
 }
 
 // The rod's next impact in (t0, t1]: the earliest time at which a sphere that is clear of its
-// plate at t0 reaches it approaching faster than the restitution threshold. A sphere already
-// on its plate at t0, or reaching it slower, is a resting contact: left to the solve at the end
-// of the (sub-)step.
+// plate at t0 reaches it approaching faster than the restitution threshold, if no sphere is in
+// resting contact within the segment (on its plate at t0, or reaching it slower than the
+// threshold). A segment with a resting contact is left to the solve at its end, where all of
+// the rod's contacts are solved together, as the end-of-step solver solves those of a step: an
+// impact solved on its own while another sphere rests would be a sequence of single impacts
+// where the time-stepped limit has one simultaneous impact (with them, the lone rod's head-first
+// cycle ran at 13-14 mm/s at every step down to 0.3125 us, against 12.4 for the time-stepped
+// schemes, docs/ACCURACY.md (iv f)).
 struct NextImpact {
   bool found = false;
   double time = 0;
@@ -86,9 +91,11 @@ NextImpact next_impact(const Model& m, const RodMotion& rod, double t0, double t
         continue;
       const double g0 = plate_gap(m, rod, t0, p);
       if (g0 < 0)
-        continue;
+        return {}; // resting
       const Root root = contact_time(m, rod, t0, t1, g0, g1, p);
-      if (-root.rate > m.restitution_threshold && (!next.found || root.time < next.time))
+      if (!(-root.rate > m.restitution_threshold))
+        return {}; // resting
+      if (!next.found || root.time < next.time)
         next = {true, root.time, p};
     }
   }
@@ -139,7 +146,7 @@ void add(SolveReport& sum, State& s, const SolveReport& part) {
   s.work.coulomb_fallbacks += part.coulomb_fallbacks;
 }
 
-// The contacts of rod r's pose in state at time t.
+// The contacts of rod r's pose in state at time t, in sphere order.
 void add_plate_contacts(const Model& m, const State& s, std::size_t r, double t,
                         std::vector<Contact>& out) {
   const RodMotion rod = rod_motion(s, r);
@@ -153,38 +160,43 @@ void add_plate_contacts(const Model& m, const State& s, std::size_t r, double t,
     }
 }
 
-// Solves the impact of contact `p` of rod r, in state at time t, as solve_contacts solves a
-// contact alone in its island, and gives it its noise kick.
+// The rod's contacts (rod in state) solved at time t, against the plates' velocity then, by the
+// solver that solves a step's contacts (with the state's clock set to t for it), with the noise
+// kick of the fastest impact.
+void solve_at(const Model& m, State& s, double t, InTime& in) {
+  std::vector<Contact>& contacts = in.scratch.one;
+  ContactOrder& order = in.scratch.one_order;
+  order.isolated = 0;
+  order.index.resize(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    order.index[i] = std::int32_t(i);
+  const double now = s.time;
+  s.time = t;
+  add(in.report, s, solve_contacts(m, s, contacts, order, m.base_velocity(t), in.solver));
+  s.time = now;
+  s.work.noise_draws += apply_plate_noise(m, s, contacts, in.solver.approach_speed, in.noise);
+}
+
+// The impact of sphere-plate `p` of rod r (in state) at time t, a contact alone.
 void solve_impact(const Model& m, State& s, std::size_t r, SpherePlate p, double t, InTime& in) {
   in.scratch.one.assign(1, rod_plate_contact(m, s, r, p, t, 0.0));
-  in.scratch.one_order.index.assign(1, 0);
-  in.scratch.one_order.isolated = 0;
-  add(in.report, s,
-      solve_contacts(m, s, in.scratch.one, in.scratch.one_order, m.base_velocity(t), in.solver));
-  s.work.noise_draws += apply_plate_noise(m, s, in.scratch.one, in.solver.approach_speed, in.noise);
+  solve_at(m, s, t, in);
   ++s.work.rod_impacts_in_time;
 }
 
-// The rod's plate contacts at time t (rod in state) solved, as the end-of-step solver solves
-// them, against the plates' velocity then, and their overlap projected away: the end of a
-// sub-step. Returns whether there was any.
+// The end of a sub-step at time t: the rod's contacts there (rod in state) solved together as at
+// the end of a step (impacts found late to first order, wall_impact), and their overlap projected
+// away, leaving late impacts' rebounds. Returns whether there was any.
 bool rest_on_plates(const Model& m, State& s, std::size_t r, double t, InTime& in) {
   std::vector<Contact>& contacts = in.scratch.one;
   contacts.clear();
   add_plate_contacts(m, s, r, t, contacts);
   if (contacts.empty())
     return false;
-  for (Contact& c : contacts)
-    c.gap = 0; // solved at its time: no lateness (wall_impact) to correct for
-  ContactOrder& order = in.scratch.one_order;
-  order.isolated = 0;
-  order.index.resize(contacts.size());
-  for (std::size_t i = 0; i < contacts.size(); ++i)
-    order.index[i] = std::int32_t(i);
-  add(in.report, s, solve_contacts(m, s, contacts, order, m.base_velocity(t), in.solver));
-  s.work.noise_draws += apply_plate_noise(m, s, contacts, in.solver.approach_speed, in.noise);
+  solve_at(m, s, t, in);
   const double base_z = m.base_height(t);
-  project_overlaps(m, s, contacts, order, base_z, base_z + m.gap, m.position_sweeps, in.projection);
+  project_overlaps(m, s, contacts, in.scratch.one_order, base_z, base_z + m.gap, m.position_sweeps,
+                   in.projection);
   return true;
 }
 

@@ -12,20 +12,19 @@
 //   2. for each of its sphere-plate pairs that is clear at the start of the segment and overlaps
 //      at its end, the time the gap g(t) reaches zero is found: g is smooth (ballistic centre,
 //      torque-free rotation, the plate's cosine), and safeguarded Newton on a sign bracket finds
-//      its root to 1e-14 mm; the earliest root at which the sphere approaches faster than the
-//      restitution threshold is the next impact;
+//      its root to 1e-14 mm; the earliest root is the next impact;
 //   3. that impact is solved at that pose, against the plate's velocity then, by the solver's
 //      own law for a contact alone (contact_solver.cpp: exact Coulomb, restitution, energy
 //      guard), and gets its noise kick (plate_noise.hpp); the search goes on from that time, up
 //      to kMaxImpactsPerStep impacts per step (WorkCounters::rod_impact_caps counts the steps
 //      that reach it);
-//   4. a sphere already on its plate, or reaching it slower than the threshold, is in resting
-//      (sustained) contact: it is solved at the end of the segment as every resting contact is
-//      (perfectly inelastic at the plate's velocity then, the overlap projected away). With
-//      solver.rod_plate_substeps = n > 1 the step is n such segments, each ending with that
-//      solve (rest_on_plates), and the last one left to the end-of-step solver: sustained
-//      contact, first order in the step, is then solved as a step of dt / n would solve it
-//      (tests/core/test_rod_impacts.cpp).
+//   4. a segment in which a sphere is in resting (sustained) contact, already on its plate at
+//      the start or reaching it slower than the restitution threshold, is not searched further:
+//      the rod flies to its end, where all its contacts are solved together as the end-of-step
+//      solver solves a step's (rest_on_plates; next_impact says why). With
+//      solver.rod_plate_substeps = n > 1 the step is n such segments, the last one's end left to
+//      the end-of-step solver: sustained contact, first order in the step, is then solved as a
+//      step of dt / n would solve it (tests/core/test_rod_impacts.cpp).
 // A rod whose step saw an impact in time, or a sub-step's solve, gets, in the step's contact list,
 // the contacts of its new pose in place of those it was found with; any other rod is left
 // exactly as it was. A rod that also touches a bead, a rod or a side wall keeps the first-order

@@ -221,7 +221,7 @@ TEST(RodImpacts, SpinningRodBetweenStillPlatesNeverGainsEnergy) {
   }
   std::printf("%llu impacts in time; energy %.3g -> %.3g; worst overlap %.3g d\n",
               (unsigned long long)sim.state().work.rod_impacts_in_time, start, last, worst_overlap);
-  // Measured: 32 impacts in time, the energy down to 0.55 of the start (sliding friction takes
+  // Measured: 11 impacts in time, the energy down to 0.55 of the start (sliding friction takes
   // the rest over the 0.1 s), overlaps 1e-16 d.
   EXPECT_GE(sim.state().work.rod_impacts_in_time, 5u);
   EXPECT_LT(last, 0.8 * start);
