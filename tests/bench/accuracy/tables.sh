@@ -348,6 +348,9 @@ switch_table() {
 [[ ! -s $d/late_lone_in_time.jsonl ]] ||
   switch_table "(iv f) One rod alone: switches between the cycles (time_of_impact)" \
     "$d"/late_lone_in_time*.jsonl
+[[ ! -s $d/late_lone_substeps.jsonl ]] ||
+  switch_table "(iv f) One rod alone: switches between the cycles (time_of_impact, 8 sub-steps at 5 us, 4 at 2.5 us)" \
+    "$d/late_lone_substeps.jsonl"
 # (iv f) from the same tail-first states (late_escape*): per dt, per seed, the time tail first and
 # the first exit from the tail-first cycle (the start of the first --block counted head first);
 # escape_table HEADING FILE
@@ -367,3 +370,6 @@ escape_table() {
   escape_table "(iv f) From the same tail-first states (first_order)" "$d/late_escape.jsonl"
 [[ ! -s $d/late_escape_in_time.jsonl ]] ||
   escape_table "(iv f) From the same tail-first states (time_of_impact)" "$d/late_escape_in_time.jsonl"
+[[ ! -s $d/late_escape_substeps.jsonl ]] ||
+  escape_table "(iv f) From the same tail-first states (time_of_impact, 8 sub-steps at 5 us, 4 at 2.5 us)" \
+    "$d/late_escape_substeps.jsonl"
