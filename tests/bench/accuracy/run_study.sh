@@ -8,8 +8,9 @@
 # Sections: impacts rod rod_mu_e bed bed_seeds bed_threshold flock_dt flock_dt_seeds flock_dt_starts
 # flock_dt_starts_fine flock_dt_starts_first_order rods_starts rods_starts_first_order
 # solver_starts rods_probes rods_long late late_long late_lone late_lone_in_time
-# late_lone_in_time_fine late_lone_substeps late_lone_eps late_escape late_escape_in_time
-# late_escape_substeps late_long_in_time flock_dt_starts_in_time
+# late_lone_in_time_fine late_lone_substeps late_lone_substeps_fine late_lone_eps late_escape
+# late_escape_in_time
+# late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
@@ -135,13 +136,15 @@ for section in "${sections[@]}"; do
         run late_lone flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 "${lone_rod[@]}"
       done; done ;;
-    late_lone_in_time|late_lone_in_time_fine|late_lone_substeps)  # (iv f): late_lone with the
-      # lone rod's impacts solved at their own time (solver.late_impacts = time_of_impact), seeds
-      # 1-8 at 5, 2.5 and 1.25 us, (_fine) at 0.625 us, (_substeps) at 5 and 2.5 us with 8 and 4
-      # sub-steps (~9, ~10 and ~5 CPU min)
+    late_lone_in_time|late_lone_in_time_fine|late_lone_substeps|late_lone_substeps_fine)  # (iv f):
+      # late_lone with the lone rod's impacts solved at their own time (solver.late_impacts =
+      # time_of_impact), seeds 1-8 at 5, 2.5 and 1.25 us, (_fine) at 0.625 us, (_substeps) at 5
+      # and 2.5 us with 8 and 4 sub-steps, (_substeps_fine) at 5 us with 16 and 32 (~9, ~10, ~6
+      # and ~9 CPU min)
       steps=(5e-6:1 2.5e-6:1 1.25e-6:1)
       [[ $section == late_lone_in_time_fine ]] && steps=(6.25e-7:1)
       [[ $section == late_lone_substeps ]] && steps=(5e-6:8 2.5e-6:4)
+      [[ $section == late_lone_substeps_fine ]] && steps=(5e-6:16 5e-6:32)
       for ((seed = 1; seed <= 8; ++seed)); do for step in "${steps[@]}"; do
         run "$section" flock --independent --dt "${step%:*}" --seeds $seed:$seed --seconds 32 \
           --transient 0 --block 0.5 "${lone_rod[@]}" --set solver.late_impacts=time_of_impact \
@@ -166,6 +169,13 @@ for section in "${sections[@]}"; do
         run late_long_in_time flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 \
           --transient 0 --block 0.5 --set beads.area_fraction=0 --set solver.late_impacts=time_of_impact
       done; done ;;
+    late_long_substeps)  # (iv g): late_long's rods alone with time_of_impact and 8 sub-steps at
+      # 5 us, seeds 1-2, 16 s (~7 CPU min at a564c45)
+      for ((seed = 1; seed <= 2; ++seed)); do
+        run late_long_substeps flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set solver.late_impacts=time_of_impact \
+          --set solver.rod_plate_substeps=8
+      done ;;
     late_lone_eps)  # (iv f): the lone rod of late_lone at eps = 0.1 /mm over 16 s, seeds 1-8 at 5,
       # 2.5, 1.25, 0.625 and 0.3125 us (~20 CPU min at 95a36c3)
       for ((seed = 1; seed <= 8; ++seed)); do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do

@@ -331,17 +331,18 @@ switch_table() {
   echo
   echo "### $heading"
   echo
-  echo "| dt (us) | starts | time tail first | head -> tail (events / s head first) | tail -> head (events / s tail first) |"
-  echo "|---|---|---|---|---|"
+  echo "| dt (us) | sub-steps | starts | time tail first | head -> tail (events / s head first) | tail -> head (events / s tail first) |"
+  echo "|---|---|---|---|---|---|"
   cat "$@" | jq -s -r '
     def flags: .rod_reversed_blocks | map(. > 0.5);
     def switches($from): [range(1; length) as $i | select(.[$i - 1] == $from and .[$i] != $from)] | length;
-    group_by(.dt) | sort_by(-.[0].dt) | .[] | . as $g | ($g[0].block) as $block
+    def substeps: (.sets | map(select(startswith("solver.rod_plate_substeps=")) | ltrimstr("solver.rod_plate_substeps=") | tonumber) | .[0]) // 1;
+    group_by([.dt, substeps]) | sort_by(-(.[0].dt / (.[0] | substeps))) | .[] | . as $g | ($g[0].block) as $block
     | ($g | map(flags)) as $runs
     | ($runs | map(map(select(.)) | length) | add) as $tail
     | ($runs | map(length) | add) as $all
     | ($runs | map(switches(false)) | add) as $enter | ($runs | map(switches(true)) | add) as $leave
-    | "| \($g[0].dt * 1e6) | \($g | length) | \($tail * 100 / $all | round) % | \($enter) / \(($all - $tail) * $block) | \($leave) / \($tail * $block) |"'
+    | "| \($g[0].dt * 1e6) | \($g[0] | substeps) | \($g | length) | \($tail * 100 / $all | round) % | \($enter) / \(($all - $tail) * $block) | \($leave) / \($tail * $block) |"'
 }
 [[ ! -s $d/late_lone.jsonl ]] ||
   switch_table "(iv f) One rod alone: switches between the cycles (first_order)" "$d/late_lone.jsonl"
@@ -349,8 +350,8 @@ switch_table() {
   switch_table "(iv f) One rod alone: switches between the cycles (time_of_impact)" \
     "$d"/late_lone_in_time*.jsonl
 [[ ! -s $d/late_lone_substeps.jsonl ]] ||
-  switch_table "(iv f) One rod alone: switches between the cycles (time_of_impact, 8 sub-steps at 5 us, 4 at 2.5 us)" \
-    "$d/late_lone_substeps.jsonl"
+  switch_table "(iv f) One rod alone: switches between the cycles (time_of_impact with sub-steps)" \
+    "$d"/late_lone_substeps*.jsonl
 # (iv f) from the same tail-first states (late_escape*): per dt, per seed, the time tail first and
 # the first exit from the tail-first cycle (the start of the first --block counted head first);
 # escape_table HEADING FILE
@@ -373,3 +374,10 @@ escape_table() {
 [[ ! -s $d/late_escape_substeps.jsonl ]] ||
   escape_table "(iv f) From the same tail-first states (time_of_impact, 8 sub-steps at 5 us, 4 at 2.5 us)" \
     "$d/late_escape_substeps.jsonl"
+[[ ! -s $d/flock_dt_starts_in_time.jsonl ]] ||
+  independent_starts_tables "(iv g) Flock scene with time_of_impact: independent starts" "" \
+    "$d/flock_dt_starts_in_time.jsonl"
+[[ ! -s $d/late_long_in_time.jsonl ]] ||
+  late_tables "(iv g) The rods alone over 32 s from a random start (time_of_impact), 4 s columns" "$d/late_long_in_time.jsonl" 4
+[[ ! -s $d/late_long_substeps.jsonl ]] ||
+  late_tables "(iv g) The rods alone over 16 s from a random start (time_of_impact, 8 sub-steps), 4 s columns" "$d/late_long_substeps.jsonl" 4
