@@ -617,13 +617,22 @@ std::string time_step_caveat(const Model& m) {
                    "% "
                    "high, at 10 us most rods of the flock run tail first"
                  : "beads (docs/ACCURACY.md (iii))");
-  if (rods && duration > validated_duration * (1 + 1e-9))
+  // One rod alone with its impacts in time and its sustained contact at <= 0.625 us: its long-time
+  // state is what every finer step gives ((iv g))
+  const bool lone_rod_resolved = m.rod_count == 1 &&
+                                 m.late_impacts == LateImpacts::time_of_impact &&
+                                 m.dt / m.rod_plate_substeps <= 6.25e-7 * (1 + 1e-9);
+  if (rods && duration > validated_duration * (1 + 1e-9) && !lone_rod_resolved) {
     out << (out.tellp() > 0 ? "; " : "") << "a run of " << duration
         << " s with rods is longer than the " << validated_duration
         << " s after a random start that the rods' step is validated for: later the share of "
-           "rods running tail first settles at a level that depends on the step (rods alone: "
-           "34 % at 5 us, 54 % at 2.5 us, 89 % at 0.3125 us) and no step is validated "
-           "(docs/ACCURACY.md (iv f))";
+           "rods running tail first settles at a level that depends on the step at which "
+           "sustained rod-plate contact is solved (rods alone: 34 % at 5 us, 54 % at 2.5 us, 89 % "
+           "at 0.3125 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g))";
+    if (m.rod_count == 1)
+      out << "; for one rod alone, --set solver.late_impacts=time_of_impact --set "
+             "solver.rod_plate_substeps=8 at time.dt = 5e-6 gives what the finest steps give";
+  }
   return out.str();
 }
 

@@ -502,7 +502,15 @@ TEST(SceneTimeStep, CaveatForRodsBeyondTheFirstSecond) {
   EXPECT_NE(note.find("a run of 2 s with rods"), std::string::npos) << note;
   EXPECT_NE(note.find("docs/ACCURACY.md (iv f)"), std::string::npos) << note;
   EXPECT_EQ(caveat(lasting(1, 2.0, 2.5e-6)), "");
-  EXPECT_NE(caveat(lasting(1, 50.0, 2.5e-6)).find("longer than the 2 s"), std::string::npos);
+  const std::string lone = caveat(lasting(1, 50.0, 2.5e-6));
+  EXPECT_NE(lone.find("longer than the 2 s"), std::string::npos) << lone;
+  EXPECT_NE(lone.find("solver.rod_plate_substeps=8"), std::string::npos) << lone;
+  // (iv g): one rod alone with impacts in time and sustained contact at 0.625 us needs no note.
+  json resolved = lasting(1, 50.0, 5e-6);
+  resolved["solver"] = {{"late_impacts", "time_of_impact"}, {"rod_plate_substeps", 8}};
+  EXPECT_EQ(caveat(resolved).find("a run of"), std::string::npos) << caveat(resolved);
+  resolved["solver"]["rod_plate_substeps"] = 4; // 1.25 us: not resolved
+  EXPECT_NE(caveat(resolved).find("a run of"), std::string::npos);
   const std::string both = caveat(lasting(2, 2.0, 5e-6));
   EXPECT_NE(both.find("time.dt = 5 us"), std::string::npos) << both;
   EXPECT_NE(both.find("; a run of 2 s"), std::string::npos) << both;
