@@ -71,7 +71,7 @@ Root contact_time(const Model& m, const RodMotion& rod, double t0, double t1, do
 // impact solved on its own while another sphere rests would be a sequence of single impacts
 // where the time-stepped limit has one simultaneous impact (with them, the lone rod's head-first
 // cycle ran at 13-14 mm/s at every step down to 0.3125 us, against 12.4 for the time-stepped
-// schemes, docs/ACCURACY.md (iv f)).
+// schemes, docs/ACCURACY.md (iv g)).
 struct NextImpact {
   bool found = false;
   double time = 0;
@@ -212,14 +212,15 @@ bool redo_step(const Model& m, State& s, std::size_t r, InTime& in) {
   bool changed = false;
   for (int j = 1; j <= substeps; ++j) {
     const double t_sub = j == substeps ? t_end : t_start + m.dt * j / substeps;
-    for (NextImpact next; impacts < kMaxImpactsPerStep; ++impacts) {
-      next = next_impact(m, rod, t, t_sub);
+    while (impacts < kMaxImpactsPerStep) {
+      const NextImpact next = next_impact(m, rod, t, t_sub);
       if (!next.found)
         break;
       set_rod_motion(s, r, fly_rod(m, rod, next.time - t));
       solve_impact(m, s, r, next.plate, next.time, in);
       rod = rod_motion(s, r);
       t = next.time;
+      ++impacts;
       changed = true;
     }
     rod = fly_rod(m, rod, t_sub - t);
