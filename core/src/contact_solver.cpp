@@ -443,8 +443,9 @@ Vec3 coulomb(const Vec3& u, const Vec3& n, double inverse_k_t, double limit, con
 
 WallImpact wall_impact(const Model& m, double now, const Contact& c, double approach,
                        double wall_v) {
-  if (m.late_impacts == LateImpacts::end_of_step || (c.kind != ContactKind::base && c.kind != ContactKind::lid) ||
-      c.gap >= 0 || !restitutes(m, c.material, approach))
+  if (m.late_impacts == LateImpacts::end_of_step ||
+      (c.kind != ContactKind::base && c.kind != ContactKind::lid) || c.gap >= 0 ||
+      !restitutes(m, c.material, approach))
     return {wall_v, 0};
   const double tau = std::min(-c.gap / approach, m.dt);
   return {wall_v + (m.base_velocity(now - tau) - m.base_velocity(now)) - m.gravity * tau, tau};
