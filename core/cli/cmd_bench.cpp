@@ -122,6 +122,9 @@ nlohmann::json run_one(const BenchScene& bench, const std::vector<std::string>& 
           {"rod_impacts_in_time_per_step",
            double(after.rod_impacts_in_time - before.rod_impacts_in_time) / steps},
           {"rod_impact_caps", after.rod_impact_caps - before.rod_impact_caps},
+          {"rod_touches_per_step", double(after.rod_touches - before.rod_touches) / steps},
+          {"rod_pair_carries_per_step",
+           double(after.rod_pair_carries - before.rod_pair_carries) / steps},
           {"stage_fraction", stage_fractions(sim.times())},
           {"build", nlohmann::json::parse(build_info_json("rodbead bench", {"core"}))["identity"]}};
 }

@@ -69,10 +69,11 @@ std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, st
   const double approach = -(dx * v.x() + dy * v.y() + dz * v.z()) / d;
   const int riding = (list.riding[std::size_t(s.body(p.first))] != 0) +
                      (list.riding[std::size_t(s.body(p.second))] != 0);
+  const int rods = s.is_rod_sphere(std::size_t(p.first)) + s.is_rod_sphere(std::size_t(p.second));
   const double closing =
       (std::max(approach, 0.0) + s.swing(p.first) + s.swing(p.second)) * m.dt * kBoundMargin +
-      kRoundoff + riding * list.rider_allowance;
-  const double gap = d - p.reach;
+      kRoundoff + riding * list.rider_allowance + rods * list.rod_allowance;
+  const double gap = d - p.reach - rods * list.rod_jump_allowance;
   record = {now, gap, closing};
   return steps_to_close(gap, closing);
 }

@@ -226,6 +226,53 @@ double measured_drift(const Spheres& s, const NeighbourList& list) {
   return std::sqrt(largest);
 }
 
+// Rod r's budget starts again from its velocity and spin now.
+void reset_rod_budget(NeighbourList& list, const State& state, std::size_t r, std::int64_t now) {
+  list.rod_budget[r] = {state.rods.velocity[r], state.rods.angular_velocity[r].norm(), now, 0.0};
+}
+
+// Carries the last tests of the pairs of spheres [first, last) forward to `now`: the gap then is
+// at least the last one less the closing since and the move `jump`, and closes from now on at
+// most `extra_closing` per step faster; a pair is brought forward if its schedule no longer holds.
+void carry_forward(NeighbourList& list, std::size_t first, std::size_t last, double extra_closing,
+                   double jump, std::int64_t now) {
+  const int end = list.pair_start[last];
+  for (int k = list.pair_start[first]; k < end; ++k) {
+    if (k + int(TimingWheel::kAhead) < end) { // the pairs are scattered: load ahead
+      const std::int32_t ahead = list.pair_index[std::size_t(k) + TimingWheel::kAhead];
+      __builtin_prefetch(&list.pair_test[std::size_t(ahead)]);
+      list.pair_schedule.prefetch(ahead);
+    }
+    const std::int32_t p = list.pair_index[k];
+    NeighbourList::PairTest& test = list.pair_test[p];
+    const double gap = test.gap - double(now - test.step) * test.closing - jump * kBoundMargin;
+    const double closing = test.closing + extra_closing;
+    test = {now, gap, closing};
+    // Brought forward only if the schedule no longer holds: no division for the others.
+    if (gap < double(list.pair_schedule.due_step(p) - now) * closing)
+      list.pair_schedule.bring_forward(p, now, gap < 0 ? 1 : steps_to_close(gap, closing));
+  }
+}
+
+// A contact changed rod r's velocity or moved it by `jump`: within its budget nothing is carried
+// forward; beyond it, its pairs are, with its change and moves since its reference, and the
+// budget starts again.
+bool touch_rod(const State& state, const Spheres& s, NeighbourList& list, std::size_t r,
+               double jump, std::int64_t now) {
+  NeighbourList::RodBudget& budget = list.rod_budget[r];
+  Vec3 dv = state.rods.velocity[r] - budget.velocity; // gravity taken out: it moves all alike
+  dv.z() += list.gravity * double(now - budget.step) * list.dt;
+  const double change =
+      dv.norm() + std::abs(state.rods.angular_velocity[r].norm() - budget.spin) * s.rod_reach;
+  budget.jumped += jump;
+  if (change <= list.rod_budget_speed && budget.jumped <= list.rod_budget_jump)
+    return false;
+  carry_forward(list, r * s.per_rod, (r + 1) * s.per_rod, change * list.dt * kBoundMargin,
+                budget.jumped, now);
+  reset_rod_budget(list, state, r, now);
+  return true;
+}
+
 } // namespace
 
 double horizontal_speed_bound(const NeighbourList& list, const State& state, const Spheres& s,
@@ -264,6 +311,12 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
       model.bead_wall.e == 0 || model.restitution_threshold > 1.01 * resting_approach + 1e-9;
   list.riders.clear();
   list.riding.assign(model.rod_count + model.bead_count, 0);
+  list.gravity = model.gravity;
+  list.rod_budget_speed = model.rod_budget_speed;
+  list.rod_allowance = 2 * model.rod_budget_speed * model.dt * kBoundMargin;
+  list.rod_budget_jump = model.rod_budget_jump;
+  list.rod_jump_allowance = model.rod_budget_jump * kBoundMargin;
+  list.rod_budget.resize(model.rod_count);
 }
 
 ListRefresh refresh_neighbour_list(const Model& model, const State& state, const Spheres& s,
@@ -308,6 +361,8 @@ ListRefresh refresh_neighbour_list(const Model& model, const State& state, const
   } else { // each pair is tested at `now` before any use of its record
     list.pair_test.assign(list.pairs.size(), NeighbourList::PairTest{now, -1.0, 0.0});
     list.pair_schedule.reset(list.pairs.size(), now);
+    for (std::size_t r = 0; r < state.rods.size(); ++r)
+      reset_rod_budget(list, state, r, now);
   }
   // The walls' schedules do not depend on the list: they carry over a rebuild that the drift
   // asks for, and start anew only when the State was changed from outside.
@@ -323,39 +378,25 @@ ListRefresh refresh_neighbour_list(const Model& model, const State& state, const
   return ListRefresh::rebuilt;
 }
 
-void touch_body(const State& state, const Spheres& s, NeighbourList& list, int body,
+bool touch_body(const State& state, const Spheres& s, NeighbourList& list, int body,
                 double speed_change, double jump, std::int64_t now) {
-  const double extra_closing = speed_change * list.dt * kBoundMargin;
   std::size_t first, last;
+  bool carried = true;
   if (std::size_t(body) < state.rods.size()) {
+    carried = touch_rod(state, s, list, std::size_t(body), jump, now);
     first = std::size_t(body) * s.per_rod;
     last = first + s.per_rod;
   } else {
     first = s.rod_spheres + std::size_t(body) - state.rods.size();
     last = first + 1;
+    carry_forward(list, first, last, speed_change * list.dt * kBoundMargin, jump, now);
   }
-  const int end = list.pair_start[last];
-  for (std::size_t i = first; i < last; ++i) {
-    for (int k = list.pair_start[i]; k < list.pair_start[i + 1]; ++k) {
-      if (k + int(TimingWheel::kAhead) < end) { // the pairs are scattered: load ahead
-        const std::int32_t ahead = list.pair_index[std::size_t(k) + TimingWheel::kAhead];
-        __builtin_prefetch(&list.pair_test[std::size_t(ahead)]);
-        list.pair_schedule.prefetch(ahead);
-      }
-      const std::int32_t p = list.pair_index[k];
-      NeighbourList::PairTest& last = list.pair_test[p];
-      const double gap = last.gap - double(now - last.step) * last.closing - jump * kBoundMargin;
-      const double closing = last.closing + extra_closing;
-      last = {now, gap, closing};
-      // Brought forward only if the schedule no longer holds: no division for the others.
-      if (gap < double(list.pair_schedule.due_step(p) - now) * closing)
-        list.pair_schedule.bring_forward(p, now, gap < 0 ? 1 : steps_to_close(gap, closing));
-    }
-    if (!list.periodic || i >= s.rod_spheres)
+  if (!list.periodic || first >= s.rod_spheres)
+    for (std::size_t i = first; i < last; ++i)
       list.wall_schedule.bring_forward(std::int32_t(i), now + 1);
-  }
   list.horizontal_speed =
       std::max(list.horizontal_speed, horizontal_speed_bound(list, state, s, body) * kBoundMargin);
+  return carried;
 }
 
 void start_riding(const State& state, const Spheres& s, NeighbourList& list, int body,

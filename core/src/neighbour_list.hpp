@@ -46,6 +46,24 @@
 //    body, and when a bead starts to ride its pairs are carried forward with it once; then its
 //    contacts while it rides need not touch its pairs, and its plate test runs from the riders'
 //    list at every step. The horizontal speed bound takes the friction part when it starts.
+//    Rods' budgets: a rod in sustained contact with a plate is touched at every step too (7.9
+//    rod touches per step in the L = 14 flock at 2.5 us), and each touch carried its ~24 pairs
+//    forward. Instead, every pair test adds 2 B dt per step to the closing and takes J off the gap
+//    for each rod of the pair (the rod allowance, Model::rod_budget_speed B = 3 mm/s and
+//    rod_budget_jump J = 1e-5 mm), and each rod keeps a reference: its velocity and |omega| at
+//    some step. A touch leaves the rod's pairs alone while its change since the reference,
+//    |v - v_ref + g (t - t_ref) e_z| + ||omega| - |omega_ref|| (largest sphere offset) (gravity
+//    taken out: it moves both bodies of a pair alike), is at most B and its moves since then
+//    add up to at most J; otherwise its pairs are carried forward with that change and those
+//    moves, and the reference starts again. Why that holds: every record of the rod's pairs
+//    covers any velocity within B of the rod's current reference. A record tested since the
+//    reference assumed the velocity then, itself within B of the reference, plus 2 B; a record
+//    carried forward at a reset was valid within B of the old reference and gains the change
+//    between the two references. (Between touches the change stays put: the relative velocity
+//    of free bodies is constant and |omega| is constant in torque-free flight.) In the flock 94 %
+//    of rod touches stay within budget, for 5 % more pair tests (69.7 per step against 66.3).
+//    When pairs are tested changes; what they find does not (the trajectory is bitwise that of
+//    carrying every touch forward).
 //    A bead's plate tests use the quadratic bound g(t) >= g + u t - A t^2 / 2, with u the
 //    signed rate at which the gap opens now (the bead's vertical velocity against the plate's)
 //    and A the largest closing acceleration: gravity and the plates' a0 (2 pi f)^2. A rod's
@@ -124,6 +142,21 @@ struct NeighbourList {
   double rider_allowance = 0;          // mm per step
   double rider_allowance_speed = 0;    // the same in mm/s
   double rider_friction_allowance = 0; // mm/s
+  // Rods' budgets (see "Rods' budgets" above): every pair test adds `rod_allowance` (mm per
+  // step) to the closing and takes `rod_jump_allowance` (mm) off the gap for each rod of the
+  // pair; a rod's contacts carry its pairs forward only when its velocity and spin have changed by
+  // more than `rod_budget_speed` (mm/s) since its reference, or its moves add up to more than
+  // the jump allowance.
+  struct RodBudget {
+    Vec3 velocity;     // the rod's velocity at the reference step (mm/s)
+    double spin;       // |omega| then (rad/s)
+    std::int64_t step; // the reference step
+    double jumped;     // the rod's moves since then (mm)
+  };
+  std::vector<RodBudget> rod_budget;
+  double rod_budget_speed = 0, rod_budget_jump = 0, rod_allowance = 0, rod_jump_allowance = 0;
+  double gravity = 0; // mm/s^2
+
   // Whether beads may ride: a rider's contacts must have no restitution phase, so the approach
   // speed a resting contact builds up in a step, at most (g + a0 (2 pi f)^2) dt, must be below
   // the restitution threshold (or e = 0).
@@ -148,9 +181,10 @@ ListRefresh refresh_neighbour_list(const Model& model, const State& state, const
                                    NeighbourList& list, std::int64_t now);
 // A contact changed body `body`'s velocity by speed_change (|dv| + |dw| times the largest sphere
 // offset) and moved its spheres by at most `jump` at step `now`: its pairs' last tests are
-// carried forward, its wall tests (those the wheel holds) are due at the next step, and the
-// horizontal speed bound takes its new velocity.
-void touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
+// carried forward (a rod's only beyond its budget, which takes the change from the rod's state
+// instead), its wall tests (those the wheel holds) are due at the next step, and the horizontal
+// speed bound takes its new velocity. Returns whether the pairs were carried forward.
+bool touch_body(const State& state, const Spheres& spheres, NeighbourList& list, int body,
                 double speed_change, double jump, std::int64_t now);
 
 // Relative margin on every speed and move bound (the bounds are exact in exact arithmetic; the

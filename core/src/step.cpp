@@ -42,10 +42,11 @@ struct Workspace {
   ProjectionWorkspace projection;
   NoiseScratch noise;
   RodImpactScratch rod_impacts;
-  // The bodies of this step's contacts, once each, with their poses before the projection.
+  // The bodies of this step's contacts, once each, with their poses before the projection (and
+  // a bead's velocity before the solve).
   struct TouchedBody {
     int body;
-    Vec3 position, axis, velocity, angular_velocity;
+    Vec3 position, axis, velocity;
   };
   std::vector<TouchedBody> touched;
   std::vector<char> is_touched; // per global body id
@@ -111,8 +112,7 @@ void collect_touched(const Model& m, State& s, Workspace& ws) {
       bring_bead_forward(ws.spheres, s, std::size_t(body) - m.rod_count);
     }
     ws.touched.push_back({body, body_position(m, s, body),
-                          rod ? s.rods.axis[body] : Vec3(Vec3::Zero()), body_velocity(m, s, body),
-                          body_angular_velocity(m, s, body)});
+                          rod ? s.rods.axis[body] : Vec3(Vec3::Zero()), body_velocity(m, s, body)});
   };
   for (const Contact& c : ws.contacts) {
     add(c.body_a);
@@ -124,7 +124,7 @@ void collect_touched(const Model& m, State& s, Workspace& ws) {
 // forward with the change (neighbour_list.hpp), their wall tests are due at the next step, the
 // drift bound takes the projection's horizontal moves, and a touched rod's next flight starts
 // from its new angular momentum.
-void reschedule(const Model& m, const State& s, Workspace& ws) {
+void reschedule(const Model& m, State& s, Workspace& ws) {
   double moved = 0;
   const double reach = ws.spheres.rod_reach;
   for (const Workspace::TouchedBody& t : ws.touched) {
@@ -132,12 +132,15 @@ void reschedule(const Model& m, const State& s, Workspace& ws) {
     const Vec3 d = body_position(m, s, t.body) - t.position;
     const double turn = rod ? (s.rods.axis[t.body] - t.axis).norm() * reach : 0.0;
     moved = std::max(moved, planar_length(d.x(), d.y()) + turn);
-    const double speed_change =
-        (body_velocity(m, s, t.body) - t.velocity).norm() +
-        (rod ? (body_angular_velocity(m, s, t.body) - t.angular_velocity).norm() * reach : 0.0);
-    touch_body(s, ws.spheres, ws.neighbours, t.body, speed_change, d.norm() + turn, s.step);
-    if (rod)
+    // A bead's speed change (a rod's budget takes its own from the rod's state).
+    const double speed_change = rod ? 0.0 : (body_velocity(m, s, t.body) - t.velocity).norm();
+    const bool carried =
+        touch_body(s, ws.spheres, ws.neighbours, t.body, speed_change, d.norm() + turn, s.step);
+    if (rod) {
       ws.rod_flights.forget(std::size_t(t.body));
+      ++s.work.rod_touches;
+      s.work.rod_pair_carries += carried;
+    }
     ws.is_touched[t.body] = 0;
   }
   ws.neighbours.drift += moved * kBoundMargin;
@@ -162,10 +165,9 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
     const double side = c.kind == ContactKind::base ? 1 : -1;
     const double approach = plate_approach(side, wall_v, velocity.z());
     if (restitutes(m, c.material, approach) || !list.riders_allowed) {
-      const Vec3 spin = s.beads.angular_velocity[bead];
       solve_isolated_contact(m, s, c, wall_v, report);
       overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
-      ws.touched.push_back({c.body_a, position, Vec3::Zero(), velocity, spin});
+      ws.touched.push_back({c.body_a, position, Vec3::Zero(), velocity});
       continue;
     }
     solve_resting_contact(m, s, bead, side, c.gap, wall_v);

@@ -86,6 +86,43 @@ TEST(NeighbourList, FindsExactlyTheBruteForceOverlaps) {
   EXPECT_EQ(from_list, expected);
 }
 
+// The dense stirred mixture with rods that the schedule tests run, with Model::check_schedule:
+// periodic, in a circle, in an annulus, and without a lid.
+struct StirredCase {
+  const char* boundary;
+  bool lid;
+  std::string name() const { return std::string(boundary) + (lid ? "" : ", no lid"); }
+};
+constexpr StirredCase kStirredCases[] = {
+    {"none", true}, {"circle", true}, {"annulus", true}, {"none", false}};
+
+// Runs case `c` for 4000 steps (20 ms: four plate periods), with `adjust` applied to the model.
+template <class Adjust> Simulator run_stirred(const StirredCase& c, Adjust adjust) {
+  json boundary_json = {{"type", c.boundary}};
+  const bool annulus = std::string(c.boundary) == "annulus";
+  if (annulus)
+    boundary_json["inner_diameter"] = 4.0; // rod lengths, in a 6-rod-length box
+  Model m = model_with({{"box", {{"L", annulus ? 6 : 4}}},
+                        {"boundary", boundary_json},
+                        {"plates", {{"lid", c.lid}}},
+                        {"rods", {{"area_fraction", 0.15}}},
+                        {"beads", {{"area_fraction", 0.45}}},
+                        {"time", {{"dt", 5e-6}}}});
+  m.check_schedule = true;
+  adjust(m);
+  State s = make_initial_state(m);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> kick(0, 20);
+  for (auto& v : s.beads.velocity)
+    v = Vec3(kick(rng), kick(rng), kick(rng));
+  for (auto& w : s.rods.angular_velocity)
+    w = Vec3(0, 0, kick(rng));
+  Simulator sim(m, s);
+  for (int i = 0; i < 4000; ++i)
+    sim.step();
+  return sim;
+}
+
 TEST(NeighbourList, SchedulesMissNoContact) {
   // The narrow phase tests a pair or a wall only when its schedule says it could touch. With
   // Model::check_schedule every step also tests everything and counts the contacts the schedule
@@ -99,45 +136,41 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   // pairs tested without the rider allowance, 607-680 (in the two periodic cases, the only ones
   // with riders), or carried forward without it when a bead starts to ride, 26. Without
   // the projection's move it still passes: those moves, ~1e-5 mm, are far below the gaps.)
-  struct Case {
-    const char* boundary;
-    bool lid;
-  };
-  for (const Case& c :
-       {Case{"none", true}, Case{"circle", true}, Case{"annulus", true}, Case{"none", false}}) {
-    const std::string boundary = std::string(c.boundary) + (c.lid ? "" : ", no lid");
-    json boundary_json = {{"type", c.boundary}};
-    const bool annulus = std::string(c.boundary) == "annulus";
-    if (annulus)
-      boundary_json["inner_diameter"] = 4.0; // rod lengths, in a 6-rod-length box
-    Model m = model_with({{"box", {{"L", annulus ? 6 : 4}}},
-                          {"boundary", boundary_json},
-                          {"plates", {{"lid", c.lid}}},
-                          {"rods", {{"area_fraction", 0.15}}},
-                          {"beads", {{"area_fraction", 0.45}}},
-                          {"time", {{"dt", 5e-6}}}});
-    m.check_schedule = true;
-    State s = make_initial_state(m);
-    std::mt19937_64 rng(11);
-    std::normal_distribution<double> kick(0, 20);
-    for (auto& v : s.beads.velocity)
-      v = Vec3(kick(rng), kick(rng), kick(rng));
-    for (auto& w : s.rods.angular_velocity)
-      w = Vec3(0, 0, kick(rng));
-    Simulator sim(m, s);
-    for (int i = 0; i < 4000; ++i) // 20 ms: four plate periods
-      sim.step();
+  for (const StirredCase& c : kStirredCases) {
+    const Simulator sim = run_stirred(c, [](Model&) {});
+    const Model& m = sim.model();
     const WorkCounters& work = sim.state().work;
-    EXPECT_EQ(work.schedule_misses, 0u) << boundary;
-    EXPECT_GT(sim.state().diagnostics.contact_steps, 10000u) << boundary;
+    EXPECT_EQ(work.schedule_misses, 0u) << c.name();
+    EXPECT_GT(sim.state().diagnostics.contact_steps, 10000u) << c.name();
     const double spheres = double(m.rod_count * m.rod.radius.size() + m.bead_count);
-    EXPECT_LT(double(work.plate_checks), 0.5 * spheres * 4000) << boundary;
+    EXPECT_LT(double(work.plate_checks), 0.5 * spheres * 4000) << c.name();
     // Both ways a drift bound past half the skin is dealt with ran: rebuilds that keep the
     // tests of the pairs they had, and measured moves that kept the list. (Checked to fail:
     // misses over the four cases with a kept pair's due step 40 steps late, 4,600-14,400; with
     // the measured moves halved, 36,000-46,000.)
-    EXPECT_GT(work.neighbour_rebuilds, 2u) << boundary;
-    EXPECT_GT(work.drift_measurements, 0u) << boundary;
+    EXPECT_GT(work.neighbour_rebuilds, 2u) << c.name();
+    EXPECT_GT(work.drift_measurements, 0u) << c.name();
+  }
+}
+
+TEST(NeighbourList, RodBudgetsMissNoContact) {
+  // Within its budget a touched rod's pairs are not carried forward: the allowances that every
+  // pair test adds for its rods (closing 2 B dt per step, gap less J) keep the schedule right
+  // instead. With budgets far wider than the default (B = 100 mm/s against 3, J = 1e-3 mm
+  // against 1e-5) nearly every rod contact is left uncarried, and no contact may be missed.
+  // (Checked to fail: without the speed allowance in the pair tests, 3, 259, 203 and 0 misses in
+  // the four cases. Not caught here, the bounds' slack covers them: the jump allowance left out
+  // (the projection's moves are ~1e-6 mm a step), and gravity left in the budget's velocity
+  // change, at B = 5 to 100 mm/s.)
+  for (const StirredCase& c : kStirredCases) {
+    const Simulator sim = run_stirred(c, [](Model& m) {
+      m.rod_budget_speed = 100;
+      m.rod_budget_jump = 1e-3;
+    });
+    const WorkCounters& work = sim.state().work;
+    EXPECT_EQ(work.schedule_misses, 0u) << c.name();
+    EXPECT_GT(work.rod_touches, 500u) << c.name();
+    EXPECT_LT(double(work.rod_pair_carries), 0.1 * double(work.rod_touches)) << c.name();
   }
 }
 

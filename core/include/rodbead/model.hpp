@@ -69,6 +69,11 @@ struct Model {
   // With time_of_impact: the resting contacts of a rod touching only the plates are solved at
   // this many sub-steps of its step (core/src/rod_impacts.hpp); 1 = at the end of the step.
   int rod_plate_substeps = 1;
+  // The rods' budgets (core/src/neighbour_list.hpp, "Rods' budgets"; not scene keys): how far a
+  // rod's velocity and spin may change (mm/s) and its contacts may move it (mm) before its pairs'
+  // last tests are carried forward. They change the cost, never the trajectory; tests widen them
+  // to check that the allowances alone keep the schedules right.
+  double rod_budget_speed = 3.0, rod_budget_jump = 1e-5;
   // Validation only (not a scene key; tests set it): each step also tests every listed pair and
   // every sphere's walls, and counts in WorkCounters::schedule_misses the contacts that the
   // narrow phase's schedules skipped (always zero if the schedules are right). O(N) per step.
