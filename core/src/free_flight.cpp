@@ -44,7 +44,8 @@ void rotate(const Model& m, const Vec3& n, double momentum, const Turn& t, Vec3&
 
 } // namespace
 
-void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& flights) {
+void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& flights,
+                      std::vector<double>& spin) {
   const double fall = 0.5 * m.gravity * dt * dt, dv = m.gravity * dt;
   const double ip = m.rod.inertia_perp, ia = m.rod.inertia_axis, rate = dt / ip;
   flights.flight.resize(rods.size());
@@ -65,6 +66,7 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
       f.sine = t.sine;
       f.versine = t.versine;
       f.known = true;
+      spin[r] = w.norm();
     }
     if (f.momentum > 0) // a turns about L by the angle |L| dt / I_perp
       rotate(m, f.unit_momentum, f.momentum, {f.sine, f.versine}, a, w);

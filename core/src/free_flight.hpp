@@ -28,7 +28,12 @@ struct RodFlights {
   }
 };
 
-void free_flight_rods(const Model& model, RodState& rods, double dt, RodFlights& flights);
+// Flies every rod over dt. At a rod's first flight after `forget` its |omega| is written to
+// spin[rod], for the schedules' swing bounds until the rod's next contact: |omega| is constant
+// in torque-free flight, and the axis turns by the same angle at every step of the flight; the
+// stepped omega drifts from it by round-off only (tests/core/test_free_flight.cpp).
+void free_flight_rods(const Model& model, RodState& rods, double dt, RodFlights& flights,
+                      std::vector<double>& spin);
 
 // One rod's pose and velocities.
 struct RodMotion {

@@ -62,8 +62,6 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
 }
 
 void update_spheres(const Model&, const State& state, Spheres& spheres) {
-  for (std::size_t r = 0; r < state.rods.size(); ++r)
-    spheres.rod_spin[r] = state.rods.angular_velocity[r].norm();
   spheres.rod_position = state.rods.position.data();
   spheres.rod_axis = state.rods.axis.data();
   spheres.bead_position = state.beads.position.data();

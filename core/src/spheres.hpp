@@ -44,7 +44,7 @@ struct Spheres {
   std::size_t rod_count = 0;          // Nr
   const Vec3* rod_position = nullptr; // the State's rod poses (set by update_spheres)
   const Vec3* rod_axis = nullptr;
-  std::vector<double> rod_spin;          // |omega| of each rod this step (rad/s)
+  std::vector<double> rod_spin;          // |omega| of each rod in this flight (free_flight_rods)
   std::vector<double> rod_radius;        // radius of each rod sphere (mm)
   std::vector<double> rod_offset;        // |s_k| of each of the K spheres (mm)
   std::vector<double> rod_signed_offset; // s_k of each of the K spheres (mm)
@@ -123,8 +123,8 @@ struct Spheres {
 
 // Sizes the arrays once (radii and owners never change); every bead is anchored at step `start`.
 void init_spheres(const Model& model, Spheres& spheres, std::int64_t start);
-// Points the views at the State's arrays and takes each rod's |omega| (no allocation, no per-bead
-// or per-sphere work).
+// Points the views at the State's arrays (no allocation, no per-rod, per-bead or per-sphere
+// work; the rods' spins are free_flight_rods').
 void update_spheres(const Model& model, const State& state, Spheres& spheres);
 // Brings bead b's stored position and velocity in `state` to step spheres.now and anchors it
 // there (counted in state.work.bead_flights); the same for every bead.

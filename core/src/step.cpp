@@ -83,7 +83,7 @@ void init_workspace(const Model& m, const State& s, Workspace& ws) {
 // Stage 1: free flight of the rods (beads are ballistic, spheres.hpp).
 void fly(const Model& m, State& s, Workspace& ws) {
   if (m.rod_count) {
-    free_flight_rods(m, s.rods, m.dt, ws.rod_flights);
+    free_flight_rods(m, s.rods, m.dt, ws.rod_flights, ws.spheres.rod_spin);
     s.work.rod_flights += m.rod_count;
   }
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "bodies.hpp"
 #include "free_flight.hpp"
@@ -45,11 +46,18 @@ double axis_error(const Flight& f, double dt, int steps) {
   const double energy0 = 0.5 * rods.angular_velocity[0].dot(L0);
   const Vec3 n = L0.normalized();
   RodFlights flights;
-  double worst = 0;
+  std::vector<double> spin(1, -1.0);
+  double worst = 0, spin_drift = 0;
   for (int k = 1; k <= steps; ++k) {
-    free_flight_rods(m, rods, dt, flights);
+    free_flight_rods(m, rods, dt, flights, spin);
     worst = std::max(worst, (rods.axis[0] - turned(a0, n, L0.norm() / ip * k * dt)).norm());
+    spin_drift = std::max(spin_drift, std::abs(rods.angular_velocity[0].norm() - spin[0]));
   }
+  // |omega| is constant in torque-free flight: the spin taken at the flight's start stands for it
+  // in the schedules' bounds. The stepped omega drifts from it by round-off only (measured 8.6e-12
+  // and 3.8e-12 relative after the 100,000 steps below, 1e-15 and 1e-14 after the large turns).
+  EXPECT_LT(spin_drift, 1e-10 * spin[0]);
+  std::printf("spin drift %.3g relative\n", spin_drift / spin[0]);
   const Vec3 L = rod_angular_momentum(ip, ia, rods.angular_velocity[0], rods.axis[0]);
   EXPECT_LT((L - L0).norm(), 1e-12 * L0.norm());
   // The energy, from w and the stepped axis: their round-off (measured 2.2e-12 relative at the
