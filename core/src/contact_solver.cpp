@@ -93,7 +93,6 @@ int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
   b.body = body;
   b.mass = body_mass(m, body);
   b.inverse_mass = 1 / b.mass;
-  b.inertia = body_inertia(m, s, body);
   b.inverse_inertia = body_inverse_inertia(m, s, body);
   b.v = b.v_before = b.v_compressed = body_velocity(m, s, body);
   b.w = b.w_before = b.w_compressed = body_angular_velocity(m, s, body);
@@ -354,13 +353,16 @@ void order_by_island(SolverWorkspace& ws) {
         int(i);
 }
 
-double kinetic_energy(const SolverBody& b, const Vec3& v, const Vec3& w, double wall_v) {
+double kinetic_energy(const SolverBody& b, const Mat3& inertia, const Vec3& v, const Vec3& w,
+                      double wall_v) {
   const Vec3 rel = v - Vec3(0, 0, wall_v);
-  return 0.5 * b.mass * rel.squaredNorm() + 0.5 * w.dot(b.inertia * w);
+  return 0.5 * b.mass * rel.squaredNorm() + 0.5 * w.dot(inertia * w);
 }
 
 // Blends restitution back where it would raise an island's energy; returns the clamp count.
-std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v) {
+// (The inertia tensors are taken here, the only place that needs them: the bodies have not
+// turned since the solve began.)
+std::uint64_t guard_energy(const Model& m, const State& s, SolverWorkspace& ws, double wall_v) {
   const std::size_t n = ws.bodies.size();
   ws.island_energy_before.assign(n, 0);
   ws.island_energy_compressed.assign(n, 0);
@@ -368,12 +370,14 @@ std::uint64_t guard_energy(SolverWorkspace& ws, double wall_v) {
   ws.island_b.assign(n, 0);
   for (auto& b : ws.bodies) {
     const int root = b.island;
+    const Mat3 inertia = body_inertia(m, s, b.body);
     const Vec3 dv = b.v - b.v_compressed, dw = b.w - b.w_compressed;
-    ws.island_energy_before[root] += kinetic_energy(b, b.v_before, b.w_before, wall_v);
-    ws.island_energy_compressed[root] += kinetic_energy(b, b.v_compressed, b.w_compressed, wall_v);
+    ws.island_energy_before[root] += kinetic_energy(b, inertia, b.v_before, b.w_before, wall_v);
+    ws.island_energy_compressed[root] +=
+        kinetic_energy(b, inertia, b.v_compressed, b.w_compressed, wall_v);
     ws.island_a[root] +=
-        b.mass * (b.v_compressed - Vec3(0, 0, wall_v)).dot(dv) + b.w_compressed.dot(b.inertia * dw);
-    ws.island_b[root] += b.mass * dv.squaredNorm() + dw.dot(b.inertia * dw);
+        b.mass * (b.v_compressed - Vec3(0, 0, wall_v)).dot(dv) + b.w_compressed.dot(inertia * dw);
+    ws.island_b[root] += b.mass * dv.squaredNorm() + dw.dot(inertia * dw);
   }
   std::uint64_t clamps = 0;
   std::vector<double>& scale = ws.island_a; // reused: a -> s once computed
@@ -577,7 +581,7 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
                                       [](const auto& c) { return c.restitution_target > 0; });
   if (any_impact) { // without one, phase 2 changed nothing and there is no energy to guard
     report.sweeps += run_sweeps(m, ws, true);
-    report.energy_clamps = guard_energy(ws, wall_v);
+    report.energy_clamps = guard_energy(m, s, ws, wall_v);
   }
   report.coulomb_fallbacks = ws.lone_fallbacks;
   ws.lone_fallbacks = 0;

@@ -15,9 +15,9 @@ namespace rodbead {
 struct SolverBody {
   int body; // global id
   double inverse_mass, mass;
-  Mat3 inverse_inertia, inertia; // world frame
-  Vec3 v, w;                     // lab-frame velocity and angular velocity
-  Vec3 v_before, w_before;       // at the start of the solve
+  Mat3 inverse_inertia;    // world frame
+  Vec3 v, w;               // lab-frame velocity and angular velocity
+  Vec3 v_before, w_before; // at the start of the solve
   Vec3 v_compressed, w_compressed;
   int island;
 };
