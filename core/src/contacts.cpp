@@ -46,6 +46,15 @@ inline double pair_distance2(const Spheres& s, const SpherePair& p, Centre& a, d
   return dx * dx + dy * dy + dz * dz;
 }
 
+// The rider allowance of pair p (mm per step, neighbour_list.hpp): a rider's velocity changes
+// along z by far more than in the plane, and two spheres between the plates are never farther
+// apart in height than the pair's vertical room allows, so only that share of the vertical change
+// can close the pair.
+double rider_allowance(const NeighbourList& list, const SpherePair& p) {
+  const double share = std::min(1.0, std::max(0.0, list.pair_height_room - p.reach) / p.reach);
+  return share * list.rider_vertical_allowance + list.rider_friction_allowance_per_step;
+}
+
 // Tests pair `index` at step `now`: records a contact if it overlaps, keeps the test (step, gap,
 // closing per step) in the list; returns the steps until its next test. The closing is a bound
 // on how fast the centre distance |r| can shrink while both bodies fly freely: r = r0 + (v_a -
@@ -72,7 +81,7 @@ std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, st
   const int rods = s.is_rod_sphere(std::size_t(p.first)) + s.is_rod_sphere(std::size_t(p.second));
   const double closing =
       (std::max(approach, 0.0) + s.swing(p.first) + s.swing(p.second)) * m.dt * kBoundMargin +
-      kRoundoff + riding * list.rider_allowance + rods * list.rod_allowance;
+      kRoundoff + (riding ? riding * rider_allowance(list, p) : 0.0) + rods * list.rod_allowance;
   const double gap = d - p.reach - rods * list.rod_jump_allowance;
   record = {now, gap, closing};
   return steps_to_close(gap, closing);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "bodies.hpp"
@@ -301,16 +302,19 @@ void init_neighbour_list(const Model& model, NeighbourList& list) {
   const double plate_speed_range = 2 * model.amplitude * model.omega();
   list.rider_friction_allowance =
       model.bead_wall.mu * (plate_speed_range + model.gravity / model.frequency);
-  list.rider_allowance_speed = plate_speed_range +
-                               model.gravity * double(TimingWheel::kHorizon) * model.dt +
-                               list.rider_friction_allowance;
-  list.rider_allowance = list.rider_allowance_speed * model.dt * kBoundMargin;
+  const double vertical =
+      plate_speed_range + model.gravity * double(TimingWheel::kHorizon) * model.dt;
+  list.rider_allowance_speed = vertical + list.rider_friction_allowance;
+  list.rider_vertical_allowance = vertical * model.dt * kBoundMargin;
+  list.rider_friction_allowance_per_step = list.rider_friction_allowance * model.dt * kBoundMargin;
   const double resting_approach =
       (model.gravity + model.amplitude * model.omega() * model.omega()) * model.dt;
   list.riders_allowed =
       model.bead_wall.e == 0 || model.restitution_threshold > 1.01 * resting_approach + 1e-9;
   list.riders.clear();
   list.riding.assign(model.rod_count + model.bead_count, 0);
+  list.pair_height_room =
+      model.lid ? model.gap + 2 * kTiltTolerance : std::numeric_limits<double>::infinity();
   list.gravity = model.gravity;
   list.rod_budget_speed = model.rod_budget_speed;
   list.rod_allowance = 2 * model.rod_budget_speed * model.dt * kBoundMargin;

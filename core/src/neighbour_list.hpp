@@ -43,7 +43,12 @@
 //    at most 2 a0 (2 pi f) (the plate's velocity range) + g H dt (gravity after lift-off, or on
 //    a falling partner) + mu (2 a0 (2 pi f) + g / f) (friction over a riding phase, shorter than
 //    a period). That is the rider allowance: a pair test adds it to the closing of each riding
-//    body, and when a bead starts to ride its pairs are carried forward with it once; then its
+//    body, its vertical part (the first two terms) times the pair's share of it: with a lid, two
+//    spheres' centres differ in height by at most the gap - r_i - r_j (plus twice the plate
+//    penetration the tilt bound allows), and their distance is at least r_i + r_j, so a vertical
+//    velocity change moves them together at most (gap - r_i - r_j) / (r_i + r_j) as fast (0.55
+//    for two beads; the flock's pair tests 69.7 -> 65.7 per step). When a bead starts to ride its
+//    pairs are carried forward with the whole allowance once; then its
 //    contacts while it rides need not touch its pairs, and its plate test runs from the riders'
 //    list at every step. The horizontal speed bound takes the friction part when it starts.
 //    Rods' budgets: a rod in sustained contact with a plate is touched at every step too (7.9
@@ -135,13 +140,18 @@ struct NeighbourList {
 
   // Riders: beads resting on a plate (their last contact, lone and perfectly inelastic, left them
   // moving with it). Their plate test runs at every step from this list instead of the wheel,
-  // and their pairs' closing bounds include `rider_allowance` (mm per step) instead of being
-  // carried forward at each of their contacts: see "Riders" above.
+  // and their pairs' closing bounds include a rider allowance instead of being carried forward
+  // at each of their contacts: see "Riders" above.
   std::vector<std::int32_t> riders;    // sphere indices
   std::vector<std::int8_t> riding;     // per global body id: 1 base, -1 lid, 0 not riding
-  double rider_allowance = 0;          // mm per step
-  double rider_allowance_speed = 0;    // the same in mm/s
-  double rider_friction_allowance = 0; // mm/s
+  double rider_allowance_speed = 0;    // its bound on a rider's velocity change, mm/s
+  double rider_friction_allowance = 0; // the horizontal part of it (mm/s)
+  // Per step, for the pair tests: the vertical part (mm per step), of which a pair counts the
+  // share its vertical room allows (contacts.cpp), and the horizontal part (mm per step).
+  double rider_vertical_allowance = 0, rider_friction_allowance_per_step = 0;
+  // The largest height difference between two sphere centres plus their reach (mm): the gap and
+  // the plate penetration up to which the tilt bound holds (infinite without a lid).
+  double pair_height_room = 0;
   // Rods' budgets (see "Rods' budgets" above): every pair test adds `rod_allowance` (mm per
   // step) to the closing and takes `rod_jump_allowance` (mm) off the gap for each rod of the
   // pair; a rod's contacts carry its pairs forward only when its velocity and spin have changed by

@@ -50,7 +50,7 @@ void init_spheres(const Model& model, Spheres& spheres, std::int64_t start) {
         i < spheres.rod_spheres ? i / per_rod : i - spheres.rod_spheres + model.rod_count);
   // Two spheres k, j of a rod both between the plates (penetrating them by at most the
   // tolerance) differ in height by at most gap - r_k - r_j + 2 tol, and by |s_k - s_j| |a_z|.
-  spheres.tilt_tolerance = 0.02;
+  spheres.tilt_tolerance = kTiltTolerance;
   spheres.rod_tilt_bound = 1;
   if (model.lid && per_rod > 1) {
     const std::size_t head = per_rod - 1;

@@ -37,6 +37,10 @@ struct Centre {
   double operator[](int k) const { return c[k]; }
 };
 
+// The plate penetration up to which the narrow phase's bounds on a sphere's height hold (mm): a
+// deeper one forces a rebuild of the neighbour list (contacts.cpp).
+inline constexpr double kTiltTolerance = 0.02;
+
 struct Spheres {
   std::size_t rod_spheres = 0;        // Nr * K
   std::size_t per_rod = 0;            // K
@@ -69,7 +73,8 @@ struct Spheres {
   bool is_rod_sphere(std::size_t i) const { return i < rod_spheres; }
   std::vector<std::int32_t> body_of; // global id of each sphere's body: rods 0..Nr-1, then beads
   // Bound on a rod's |a_z| while all its spheres are between the plates (1 without a lid), and
-  // the plate penetration up to which that bound holds (mm; a deeper one forces a rebuild).
+  // the plate penetration up to which that bound holds (kTiltTolerance, mm; a deeper one forces a
+  // rebuild).
   double rod_tilt_bound = 1, tilt_tolerance = 0;
 
   std::int32_t body(std::size_t i) const { return body_of[i]; }

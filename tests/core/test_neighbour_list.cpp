@@ -134,7 +134,8 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   // left out of the base bound, 15,500-41,000; the drift growing at 0.3x, 326,000-376,000; a
   // pair's last test carried past a contact without the velocity change, 9,900-23,000; riders'
   // pairs tested without the rider allowance, 607-680 (in the two periodic cases, the only ones
-  // with riders), or carried forward without it when a bead starts to ride, 26. Without
+  // with riders), or with its vertical part at 0.1 of the pair's share, 499 and 75 (0.3, none), or
+  // carried forward without it when a bead starts to ride, 26. Without
   // the projection's move it still passes: those moves, ~1e-5 mm, are far below the gaps.)
   for (const StirredCase& c : kStirredCases) {
     const Simulator sim = run_stirred(c, [](Model&) {});
