@@ -245,8 +245,19 @@ bool coulomb_impulse(const Mat3& w, const Vec3& b, double mu, double target, Vec
     return Eigen::Vector2d((m22 * rhs.x() - m12 * rhs.y()) / det,
                            (m11 * rhs.y() - m12 * rhs.x()) / det);
   };
+  // The start: the root of h's expansion to second order in s, P_t(s) = -s c + s^2 A c + O(s^3):
+  //   h(s) = -mu p0 + s (|c| - mu g . c) + s^2 (mu g . A c - c . A c / |c|) + O(s^3)
+  // (the first-order root where that has none). Newton then meets the tolerance at its first or
+  // second step in the flock's rod-plate contacts, against two or three from the first-order root.
   const double slope0 = c.norm() - mu * g.dot(c);
   double s = slope0 > 0 ? mu * p0 / slope0 : 1 / (a11 + a22);
+  if (slope0 > 0) {
+    const Eigen::Vector2d ac(a11 * c.x() + a12 * c.y(), a12 * c.x() + a22 * c.y());
+    const double curvature = mu * g.dot(ac) - c.dot(ac) / c.norm();
+    const double discriminant = slope0 * slope0 + 4 * curvature * mu * p0;
+    if (discriminant > 0)
+      s = 2 * mu * p0 / (slope0 + std::sqrt(discriminant));
+  }
   double lo = 0, hi = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 60; ++k) {
     const Eigen::Vector2d pt = solve(s, -s * c);
