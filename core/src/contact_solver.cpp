@@ -126,7 +126,8 @@ void apply_impulse(SolverWorkspace& ws, const ContactConstraint& c, const Vec3& 
 }
 
 ContactConstraint make_constraint(const Model& m, const State& s, const Contact& contact,
-                                  double wall_v, SolverWorkspace& ws) {
+                                  const WallMotion& walls, SolverWorkspace& ws) {
+  const double wall_v = walls.velocity;
   ContactConstraint c;
   c.a = add_body(m, s, contact.body_a, ws);
   c.b = contact.body_b >= 0 ? add_body(m, s, contact.body_b, ws) : -1;
@@ -147,8 +148,8 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   c.mu = contact.material.mu;
   c.wall_velocity = wall_v;
   c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
-  const WallImpact impact =
-      c.b < 0 ? wall_impact(m, s.time, contact, c.approach_speed, wall_v) : WallImpact{wall_v, 0};
+  const WallImpact impact = c.b < 0 ? wall_impact(m, walls.time, contact, c.approach_speed, wall_v)
+                                    : WallImpact{wall_v, 0};
   if (impact.tau > 0) { // a late impact: the approach against the plate as it moved then
     c.wall_velocity = impact.velocity;
     c.impact_tau = impact.tau;
@@ -466,7 +467,7 @@ WallImpact wall_impact(const Model& m, double now, const Contact& c, double appr
   return {wall_v + (m.base_velocity(now - tau) - m.base_velocity(now)) - m.gravity * tau, tau};
 }
 
-double solve_isolated_contact(const Model& m, State& s, Contact& c, double wall_v,
+double solve_isolated_contact(const Model& m, State& s, Contact& c, const WallMotion& walls,
                               SolveReport& report) {
   SpherePairBodies b{&body_velocity(m, s, c.body_a),
                      &body_angular_velocity(m, s, c.body_a),
@@ -484,9 +485,10 @@ double solve_isolated_contact(const Model& m, State& s, Contact& c, double wall_
     b.inv_ib = m.bead_inverse_inertia;
   }
   const Vec3& n = c.normal;
+  double wall_v = walls.velocity;
   Vec3 u = b.velocity(wall_v);
   const WallImpact impact = c.body_b < 0
-                                ? wall_impact(m, s.time, c, std::max(0.0, -u.dot(n)), wall_v)
+                                ? wall_impact(m, walls.time, c, std::max(0.0, -u.dot(n)), wall_v)
                                 : WallImpact{wall_v, 0};
   if (impact.tau > 0) { // a late plate impact: solved against the plate as it moved then
     wall_v = impact.velocity;
@@ -556,7 +558,9 @@ void solve_resting_contacts(const Model& m, State& s, Spheres& spheres,
 }
 
 SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& contacts,
-                           const ContactOrder& order, double wall_v, SolverWorkspace& ws) {
+                           const ContactOrder& order, const WallMotion& walls,
+                           SolverWorkspace& ws) {
+  const double wall_v = walls.velocity;
   SolveReport report;
   if (contacts.empty())
     return report;
@@ -570,11 +574,11 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
   for (std::size_t k = 0; k < order.index.size(); ++k) {
     const std::int32_t i = order.index[k];
     if (k < order.isolated) {
-      ws.approach_speed[i] = solve_isolated_contact(m, s, contacts[i], wall_v, report);
+      ws.approach_speed[i] = solve_isolated_contact(m, s, contacts[i], walls, report);
       report.sweeps = std::max(report.sweeps, 1);
       continue;
     }
-    ws.constraints.push_back(make_constraint(m, s, contacts[i], wall_v, ws));
+    ws.constraints.push_back(make_constraint(m, s, contacts[i], walls, ws));
     ws.approach_speed[i] = ws.constraints.back().approach_speed;
   }
   if (ws.constraints.empty())

@@ -57,13 +57,23 @@ struct SolveReport {
   std::uint64_t unresolved = 0; // contacts still approaching faster than the tolerance
   std::uint64_t energy_clamps = 0;
   std::uint64_t coulomb_fallbacks = 0; // lone contacts' phases without an exact Coulomb solution
+  // The deepest overlap over the smaller diameter that a projection within the solve left
+  // (rod_impacts.hpp's sub-steps; the step's own projection reports its own).
+  double overlap = 0;
 };
 
-// Resolves velocities for `contacts` at wall velocity `wall_velocity` (base, lid and side walls
-// move together along z), visiting them in `order` (contacts.hpp): the isolated sphere contacts
-// in closed form, the others by Gauss-Seidel. Writes the new velocities into `state`.
+// The walls as a solve sees them: the time of the contacts (s; the end of the step, or a rod's
+// impact time, rod_impacts.hpp) and the walls' vertical velocity then (mm/s; base, lid and side
+// walls move together along z).
+struct WallMotion {
+  double time, velocity;
+};
+
+// Resolves velocities for `contacts` against the walls' motion, visiting them in `order`
+// (contacts.hpp): the isolated sphere contacts in closed form, the others by Gauss-Seidel.
+// Writes the new velocities into `state`.
 SolveReport solve_contacts(const Model& model, State& state, std::vector<Contact>& contacts,
-                           const ContactOrder& order, double wall_velocity, SolverWorkspace& ws);
+                           const ContactOrder& order, const WallMotion& walls, SolverWorkspace& ws);
 
 // Whether a contact that approaches at `approach` (mm/s) has a restitution phase: slower impacts
 // are perfectly inelastic (solver.restitution_threshold), and so are all with e = 0.
@@ -74,7 +84,7 @@ inline bool restitutes(const Model& model, const Material& material, double appr
 // Resolves one isolated sphere contact (contacts.hpp) in closed form, as solve_contacts does;
 // returns its approach speed and counts it in `report` if it is left approaching.
 double solve_isolated_contact(const Model& model, State& state, Contact& contact,
-                              double wall_velocity, SolveReport& report);
+                              const WallMotion& walls, SolveReport& report);
 
 // A late-found impact on the base or the lid. A time-driven step finds an impact at the end of
 // the step in which it happened, the contact already -gap deep and approaching at `approach`: to

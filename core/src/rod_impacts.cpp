@@ -161,8 +161,7 @@ void add_plate_contacts(const Model& m, const State& s, std::size_t r, double t,
 }
 
 // The rod's contacts (rod in state) solved at time t, against the plates' velocity then, by the
-// solver that solves a step's contacts (with the state's clock set to t for it), with the noise
-// kick of the fastest impact.
+// solver that solves a step's contacts, with the noise kick of the fastest impact.
 void solve_at(const Model& m, State& s, double t, InTime& in) {
   std::vector<Contact>& contacts = in.scratch.one;
   ContactOrder& order = in.scratch.one_order;
@@ -170,10 +169,7 @@ void solve_at(const Model& m, State& s, double t, InTime& in) {
   order.index.resize(contacts.size());
   for (std::size_t i = 0; i < contacts.size(); ++i)
     order.index[i] = std::int32_t(i);
-  const double now = s.time;
-  s.time = t;
-  add(in.report, s, solve_contacts(m, s, contacts, order, m.base_velocity(t), in.solver));
-  s.time = now;
+  add(in.report, s, solve_contacts(m, s, contacts, order, {t, m.base_velocity(t)}, in.solver));
   s.work.noise_draws += apply_plate_noise(m, s, contacts, in.solver.approach_speed, in.noise);
 }
 
@@ -195,8 +191,9 @@ bool rest_on_plates(const Model& m, State& s, std::size_t r, double t, InTime& i
     return false;
   solve_at(m, s, t, in);
   const double base_z = m.base_height(t);
-  project_overlaps(m, s, contacts, in.scratch.one_order, base_z, base_z + m.gap, m.position_sweeps,
-                   in.projection);
+  in.report.overlap = std::max(in.report.overlap,
+                               project_overlaps(m, s, contacts, in.scratch.one_order, base_z,
+                                                base_z + m.gap, m.position_sweeps, in.projection));
   return true;
 }
 

@@ -165,7 +165,7 @@ void resolve_lone_plate_contacts(const Model& m, State& s, Workspace& ws, double
     const double side = c.kind == ContactKind::base ? 1 : -1;
     const double approach = plate_approach(side, wall_v, velocity.z());
     if (restitutes(m, c.material, approach) || !list.riders_allowed) {
-      solve_isolated_contact(m, s, c, wall_v, report);
+      solve_isolated_contact(m, s, c, {s.time, wall_v}, report);
       overlap = std::max(overlap, project_isolated_contact(m, s, c, base_z, lid_z));
       ws.touched.push_back({c.body_a, position, Vec3::Zero(), velocity});
       continue;
@@ -197,8 +197,9 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
     if (m.late_impacts == LateImpacts::time_of_impact && m.rod_count)
       solve_rod_impacts_in_time(m, s, ws.contacts, ws.contact_order, ws.contact_scratch, ws.solver,
                                 ws.noise, ws.projection, ws.rod_impacts, report);
-    const SolveReport general =
-        solve_contacts(m, s, ws.contacts, ws.contact_order, m.base_velocity(s.time), ws.solver);
+    const SolveReport general = solve_contacts(m, s, ws.contacts, ws.contact_order,
+                                               {s.time, m.base_velocity(s.time)}, ws.solver);
+    overlap = std::max(overlap, report.overlap);
     report.sweeps = std::max(report.sweeps, general.sweeps);
     report.unresolved += general.unresolved;
     report.energy_clamps += general.energy_clamps;

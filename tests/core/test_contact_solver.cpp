@@ -34,10 +34,10 @@ std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_
   find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, lone_plate, resting, order, scratch,
                 counts);
   SolverWorkspace ws;
-  solve_contacts(m, s, contacts, order, wall_v, ws);
+  solve_contacts(m, s, contacts, order, {s.time, wall_v}, ws);
   SolveReport report;
   for (Contact& c : lone_plate)
-    solve_isolated_contact(m, s, c, wall_v, report);
+    solve_isolated_contact(m, s, c, {s.time, wall_v}, report);
   return contacts.size() + lone_plate.size();
 }
 
