@@ -22,7 +22,9 @@
 //       settings; one line per seed, then (for two or more seeds) a summary line with the mean and
 //       the standard error over the seeds. With --block B (s) the rods' speed along the axis and
 //       their share tail first are also given per block of B s of the measured window
-//       (rod_along_blocks, rod_reversed_blocks): how they evolve in time. With --transient-set k=v
+//       (rod_along_blocks, rod_reversed_blocks), and the polar order of their heads and of their
+//       senses of motion (polar_order_blocks, motion_order_blocks): how they evolve in time.
+//       With --transient-set k=v
 //       (repeatable) the transient runs with these overrides too (e.g. time.dt=3.125e-7 and
 //       noise.eps=0.1 to bring a lone rod into its tail-first cycle), the measurement from its end.
 //   accuracy_study kick --dt DT --seeds A:B --kick-type T --kick D [--kicks K] [--transient T0]
@@ -61,6 +63,7 @@
 
 #include "rodbead/scene.hpp"
 #include "rodbead/simulator.hpp"
+#include "rodbead/trajectory_writer.hpp"
 
 using namespace rodbead;
 using nlohmann::json;
@@ -564,11 +567,13 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
                    const std::vector<std::string>& sets) {
   const std::int64_t total = steps_for(a.seconds, a.dt);
   const std::int64_t every = std::max<std::int64_t>(1, steps_for(a.sample, a.dt));
-  std::vector<double> beads, rods, along, reversed;
-  // Per block of the time series: the samples' sums of along and reversed, and their count.
+  std::vector<double> beads, rods, along, reversed, polar, motion;
+  // Per block of the time series: the samples' sums of along, reversed, polar and motion, and
+  // their count.
   const std::int64_t per_block = a.block > 0 ? steps_for(a.block, a.dt) : total;
   const std::size_t blocks = std::size_t((total + per_block - 1) / per_block);
-  std::vector<double> along_sum(blocks, 0.0), reversed_sum(blocks, 0.0), samples(blocks, 0.0);
+  std::vector<double> along_sum(blocks, 0.0), reversed_sum(blocks, 0.0), polar_sum(blocks, 0.0),
+      motion_sum(blocks, 0.0), samples(blocks, 0.0);
   std::uint64_t unresolved = 0, steps = 0, clamps = 0, contacts = 0;
   double overlap = 0;
   const std::uint64_t sweeps0 = sim.state().work.solver_sweeps;
@@ -584,16 +589,24 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
     const State& s = sim.state();
     beads.push_back(mean_horizontal_speed(s.beads.velocity));
     rods.push_back(mean_horizontal_speed(s.rods.velocity));
-    double u = 0, tail_first = 0;
+    double u = 0, tail_first = 0, mx = 0, my = 0; // (mx, my): the sum of the heading of motion
     for (std::size_t r = 0; r < s.rods.size(); ++r) {
       const double speed = along_axis_speed(s, r);
       u += speed / double(s.rods.size());
       tail_first += speed < 0 ? 1.0 / double(s.rods.size()) : 0.0;
+      const Vec3& n = s.rods.axis[r];
+      const double sense = (speed < 0 ? -1.0 : 1.0) / std::hypot(n.x(), n.y());
+      mx += sense * n.x(), my += sense * n.y();
     }
     along.push_back(u);
     reversed.push_back(tail_first);
+    // The paper's P = |<n_i>| of the heads, and the same of the rods' senses of motion (n_i, or
+    // -n_i for a rod running tail first): they differ by the tail-first rods of a moving flock.
+    polar.push_back(polar_order(s.rods));
+    motion.push_back(s.rods.size() ? std::hypot(mx, my) / double(s.rods.size()) : 0.0);
     const std::size_t block = std::size_t(i / per_block);
     along_sum[block] += u, reversed_sum[block] += tail_first, samples[block] += 1;
+    polar_sum[block] += polar.back(), motion_sum[block] += motion.back();
     const Diagnostics& d = sim.state().diagnostics;
     unresolved += d.unresolved_contacts, steps += d.steps, clamps += d.energy_clamps;
     contacts += d.contact_steps;
@@ -631,6 +644,10 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
       {"rod_along_error", block_error(along)},
       {"rod_reversed_fraction", mean(reversed)}, // rods moving tail first, per sample
       {"rod_reversed_fraction_error", block_error(reversed)},
+      {"polar_order", mean(polar)},
+      {"polar_order_error", block_error(polar)},
+      {"motion_order", mean(motion)},
+      {"motion_order_error", block_error(motion)},
       {"unresolved_per_step", double(unresolved) / double(steps)},
       {"unresolved_per_contact", double(unresolved) / double(contacts)},
       {"contacts_per_step", double(contacts) / double(steps)},
@@ -641,14 +658,19 @@ json measure_flock(const Args& a, Simulator& sim, const Model& m,
       {"cpu_per_sim_s", clock.cpu / simulated},
       {"wall_per_sim_s", clock.wall / simulated}};
   if (a.block > 0) {
-    json block_along = json::array(), block_reversed = json::array();
+    json block_along = json::array(), block_reversed = json::array(), block_polar = json::array(),
+         block_motion = json::array();
     for (std::size_t b = 0; b < blocks; ++b) {
       block_along.push_back(along_sum[b] / samples[b]);
       block_reversed.push_back(reversed_sum[b] / samples[b]);
+      block_polar.push_back(polar_sum[b] / samples[b]);
+      block_motion.push_back(motion_sum[b] / samples[b]);
     }
     out["block"] = a.block;
     out["rod_along_blocks"] = block_along;
     out["rod_reversed_blocks"] = block_reversed;
+    out["polar_order_blocks"] = block_polar;
+    out["motion_order_blocks"] = block_motion;
   }
   return out;
 }

@@ -309,7 +309,12 @@ late_tables() {
     | "| \($g[0].dt*1e6) | \($g|length) | tail first (%) | "
         + ($columns | map(. as $k | $g | ms(.rod_reversed_blocks | column($k; $per) * 100) | pm(.; 1)) | join(" | ")) + " |",
       "| \($g[0].dt*1e6) | \($g|length) | along axis (mm/s) | "
-        + ($columns | map(. as $k | $g | ms(.rod_along_blocks | column($k; $per)) | pm(.; 100)) | join(" | ")) + " |"
+        + ($columns | map(. as $k | $g | ms(.rod_along_blocks | column($k; $per)) | pm(.; 100)) | join(" | ")) + " |",
+      (select($g[0].polar_order_blocks)
+       | "| \($g[0].dt*1e6) | \($g|length) | P of the heads | "
+           + ($columns | map(. as $k | $g | ms(.polar_order_blocks | column($k; $per)) | pm(.; 100)) | join(" | ")) + " |",
+         "| \($g[0].dt*1e6) | \($g|length) | P of the motion | "
+           + ($columns | map(. as $k | $g | ms(.motion_order_blocks | column($k; $per)) | pm(.; 100)) | join(" | ")) + " |")
   ' "$input"
 }
 [[ ! -s $d/late_rods.jsonl ]] ||
@@ -322,6 +327,8 @@ late_tables() {
   late_tables "(iv f) The rods alone over 32 s from a random start (end_of_step), 4 s columns" "$d/late_long_end_of_step.jsonl" 4
 [[ ! -s $d/late_lone.jsonl ]] ||
   late_tables "(iv f) One rod alone over 32 s from a random start (first_order), 4 s columns" "$d/late_lone.jsonl" 4
+[[ ! -s $d/late_order.jsonl ]] ||
+  late_tables "(iv h) The mixture at L = 8 over 32 s from a random start (first_order), 4 s columns" "$d/late_order.jsonl" 4
 # (iv f) a lone rod's switches between its cycles: each --block counted tail first when more than
 # half of its samples are; per dt, over all starts, the time tail first and the switches per
 # second spent in the cycle left; switch_table HEADING FILE...
