@@ -130,12 +130,13 @@ for section in "${sections[@]}"; do
         ((seed > 2)) && [[ $dt == 6.25e-7 || $dt == 3.125e-7 ]] && continue
         run late_long flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 --set beads.area_fraction=0; done; done ;;
-    late_order)  # (iv h): does the takeover reach the polar order? The mixture (Phi_r = 0.11,
-      # Phi_b = 0.60) in an L = 8 box over 32 s from a random start, seeds 1-4 at 2.5 and 1.25 us,
-      # with the heads' and the senses of motion's polar order per block (~11 CPU min at c44136d)
-      for dt in 2.5e-6 1.25e-6; do for ((seed = 1; seed <= 4; ++seed)); do
+    late_order)  # (iv h): does the takeover reach the polar order? The flock state (Phi_r =
+      # 0.11, Phi_b = 0.60) in an L = 10 box over 32 s from the aligned start (every rod along +x,
+      # at rest), seeds 1-3 at 2.5 and 1.25 us, with the heads' and the senses of motion's polar
+      # order per block (~16 CPU min at c44136d)
+      for dt in 2.5e-6 1.25e-6; do for ((seed = 1; seed <= 3; ++seed)); do
         run late_order flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 \
-          --transient 0 --block 2 --set box.L=8; done; done ;;
+          --transient 0 --block 2 --set box.L=10 --set initial.type=aligned; done; done ;;
     late_lone)  # (iv f): the same 32 s for one rod alone, seeds 1-8 at 2.5 and 0.625 us (~25 CPU
       # min at 95a36c3)
       for ((seed = 1; seed <= 8; ++seed)); do for dt in 2.5e-6 6.25e-7; do

@@ -328,7 +328,7 @@ late_tables() {
 [[ ! -s $d/late_lone.jsonl ]] ||
   late_tables "(iv f) One rod alone over 32 s from a random start (first_order), 4 s columns" "$d/late_lone.jsonl" 4
 [[ ! -s $d/late_order.jsonl ]] ||
-  late_tables "(iv h) The mixture at L = 8 over 32 s from a random start (first_order), 4 s columns" "$d/late_order.jsonl" 4
+  late_tables "(iv h) The flock state at L = 10 over 32 s from the aligned start (first_order), 4 s columns" "$d/late_order.jsonl" 4
 # (iv f) a lone rod's switches between its cycles: each --block counted tail first when more than
 # half of its samples are; per dt, over all starts, the time tail first and the switches per
 # second spent in the cycle left; switch_table HEADING FILE...
