@@ -42,6 +42,32 @@ void rotate(const Model& m, const Vec3& n, double momentum, const Turn& t, Vec3&
                   (m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) * n.dot(a) * a);
 }
 
+// rotate() for two rods at once, lane by lane the same operations in the same order (Eigen's
+// cross, dot and norm as they evaluate for 3-vectors: dot = (x x' + y y') + z z'), so every rod
+// ends bitwise where rotate() leaves it; the two lanes run in one SSE2 register.
+void rotate_two(const Model& m, const RodFlights::Flight& f0, const RodFlights::Flight& f1,
+                Vec3& a0, Vec3& w0, Vec3& a1, Vec3& w1) {
+  using Lane = Eigen::Array2d;
+  const Lane nx(f0.unit_momentum.x(), f1.unit_momentum.x()),
+      ny(f0.unit_momentum.y(), f1.unit_momentum.y()),
+      nz(f0.unit_momentum.z(), f1.unit_momentum.z());
+  const Lane sine(f0.sine, f1.sine), versine(f0.versine, f1.versine);
+  const Lane ax(a0.x(), a1.x()), ay(a0.y(), a1.y()), az(a0.z(), a1.z());
+  const Lane keep = 1 - versine, along = ((nx * ax + ny * ay) + nz * az) * versine;
+  Lane bx = (ax * keep + (ny * az - nz * ay) * sine) + nx * along;
+  Lane by = (ay * keep + (nz * ax - nx * az) * sine) + ny * along;
+  Lane bz = (az * keep + (nx * ay - ny * ax) * sine) + nz * along;
+  const Lane scale = 1 / ((bx * bx + by * by) + bz * bz).sqrt();
+  bx *= scale, by *= scale, bz *= scale;
+  const double ip = m.rod.inverse_inertia_perp, difference = m.rod.inverse_inertia_axis - ip;
+  const Lane spin = difference * ((nx * bx + ny * by) + nz * bz);
+  const Lane momentum(f0.momentum, f1.momentum);
+  const Lane wx = momentum * (nx * ip + spin * bx), wy = momentum * (ny * ip + spin * by),
+             wz = momentum * (nz * ip + spin * bz);
+  a0 = Vec3(bx[0], by[0], bz[0]), a1 = Vec3(bx[1], by[1], bz[1]);
+  w0 = Vec3(wx[0], wy[0], wz[0]), w1 = Vec3(wx[1], wy[1], wz[1]);
+}
+
 } // namespace
 
 void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& flights,
@@ -49,6 +75,7 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
   const double fall = 0.5 * m.gravity * dt * dt, dv = m.gravity * dt;
   const double ip = m.rod.inertia_perp, ia = m.rod.inertia_axis, rate = dt / ip;
   flights.flight.resize(rods.size());
+  flights.turning.clear();
   for (std::size_t r = 0; r < rods.size(); ++r) {
     Vec3& x = rods.position[r];
     Vec3& v = rods.velocity[r];
@@ -69,8 +96,23 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
       spin[r] = w.norm();
     }
     if (f.momentum > 0) // a turns about L by the angle |L| dt / I_perp
-      rotate(m, f.unit_momentum, f.momentum, {f.sine, f.versine}, a, w);
+      flights.turning.push_back(std::int32_t(r));
   }
+  // The turns, two rods at a time.
+  const std::vector<std::int32_t>& turning = flights.turning;
+  std::size_t k = 0;
+  for (; k + 1 < turning.size(); k += 2) {
+    const std::size_t r0 = std::size_t(turning[k]), r1 = std::size_t(turning[k + 1]);
+    rotate_two(m, flights.flight[r0], flights.flight[r1], rods.axis[r0], rods.angular_velocity[r0],
+               rods.axis[r1], rods.angular_velocity[r1]);
+  }
+  if (k < turning.size()) {
+    const std::size_t r = std::size_t(turning[k]);
+    const RodFlights::Flight& f = flights.flight[r];
+    rotate(m, f.unit_momentum, f.momentum, {f.sine, f.versine}, rods.axis[r],
+           rods.angular_velocity[r]);
+  }
+  flights.turning.clear();
 }
 
 RodMotion fly_rod(const Model& m, const RodMotion& rod, double t) {

@@ -6,6 +6,7 @@
 #include "rodbead/model.hpp"
 #include "rodbead/state.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace rodbead {
@@ -21,6 +22,7 @@ struct RodFlights {
     bool known = false;
   };
   std::vector<Flight> flight;
+  std::vector<std::int32_t> turning; // scratch of free_flight_rods: the rods with L != 0
   void forget(std::size_t rod) { flight[rod].known = false; }
   void forget_all() {
     for (Flight& f : flight)

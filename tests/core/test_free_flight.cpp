@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "bodies.hpp"
@@ -89,4 +90,44 @@ TEST(FreeFlight, LargeTurnsPerStepAreExactToo) {
   // still the exact rotation, to round-off (measured 5e-14 and 4e-13).
   EXPECT_LT(axis_error({100, 2000}, 1e-4, 2000), 1e-10);
   EXPECT_LT(axis_error({3000, 9000}, 1e-4, 2000), 1e-10);
+}
+
+TEST(FreeFlight, RodsTurnedInPairsAsEachAlone) {
+  // free_flight_rods turns the rods two at a time in one SIMD register (and an odd one out
+  // alone): lane by lane the same operations, so five rods flown together, one of them not
+  // spinning, end bitwise where each ends flown alone. (Checked to fail with the pairs' squared
+  // norm summed in another order: rods 0 and 1 differ after 1,000 steps. The versine term summed
+  // in another order went unseen: it is ~1e-8 of the axis, its last bits lost in the sum.)
+  const Model m = model_with({{"rods", {{"count", 5}}}, {"box", {{"L", 4}}}});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> spin(0, 60);
+  RodState together;
+  together.resize(5);
+  for (std::size_t r = 0; r < 5; ++r) {
+    together.axis[r] = Vec3(1.0 + 0.1 * r, 0.3 * r, 0.05).normalized();
+    together.angular_velocity[r] =
+        r == 2 ? Vec3(Vec3::Zero()) : Vec3(spin(rng), spin(rng), spin(rng));
+    together.position[r] = Vec3(r, 1, 0.6);
+    together.velocity[r] = Vec3(5, -3, 20);
+  }
+  const RodState start = together;
+  RodFlights flights;
+  std::vector<double> spins(5);
+  for (int k = 0; k < 1000; ++k)
+    free_flight_rods(m, together, 2.5e-6, flights, spins);
+  for (std::size_t r = 0; r < 5; ++r) {
+    RodState alone;
+    alone.resize(1);
+    alone.axis[0] = start.axis[r];
+    alone.angular_velocity[0] = start.angular_velocity[r];
+    alone.position[0] = start.position[r];
+    alone.velocity[0] = start.velocity[r];
+    RodFlights own;
+    std::vector<double> own_spin(1);
+    for (int k = 0; k < 1000; ++k)
+      free_flight_rods(m, alone, 2.5e-6, own, own_spin);
+    EXPECT_EQ(alone.axis[0], together.axis[r]) << "rod " << r;
+    EXPECT_EQ(alone.angular_velocity[0], together.angular_velocity[r]) << "rod " << r;
+    EXPECT_EQ(alone.position[0], together.position[r]) << "rod " << r;
+  }
 }
