@@ -112,7 +112,6 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
     rotate(m, f.unit_momentum, f.momentum, {f.sine, f.versine}, rods.axis[r],
            rods.angular_velocity[r]);
   }
-  flights.turning.clear();
 }
 
 RodMotion fly_rod(const Model& m, const RodMotion& rod, double t) {
