@@ -629,6 +629,9 @@ std::string time_step_caveat(const Model& m) {
            "rods running tail first settles at a level that depends on the step at which "
            "sustained rod-plate contact is solved (rods alone: 34 % at 5 us, 54 % at 2.5 us, 89 % "
            "at 0.3125 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g))";
+    if (m.rod_count > 1)
+      out << "; in the flock the rods' heads stay aligned while the order of their motion falls "
+             "with that share (docs/ACCURACY.md (iv h))";
     if (m.rod_count == 1)
       out << "; for one rod alone, --set solver.late_impacts=time_of_impact --set "
              "solver.rod_plate_substeps=8 at time.dt = 5e-6 gives what the finest steps give";

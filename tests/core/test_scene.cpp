@@ -501,6 +501,7 @@ TEST(SceneTimeStep, CaveatForRodsBeyondTheFirstSecond) {
   const std::string note = caveat(lasting(2, 2.0, 2.5e-6));
   EXPECT_NE(note.find("a run of 2 s with rods"), std::string::npos) << note;
   EXPECT_NE(note.find("docs/ACCURACY.md (iv f)"), std::string::npos) << note;
+  EXPECT_NE(note.find("(iv h)"), std::string::npos) << note;
   EXPECT_EQ(caveat(lasting(1, 2.0, 2.5e-6)), "");
   const std::string lone = caveat(lasting(1, 50.0, 2.5e-6));
   EXPECT_NE(lone.find("longer than the 2 s"), std::string::npos) << lone;
