@@ -33,18 +33,10 @@ Turn turn(double x) {
   return {std::sin(x), 2 * half * half};
 }
 
-// Rodrigues' formula: the axis a turned about the unit vector n by the angle of `t`, then the
-// angular velocity of a symmetric top with that axis and angular momentum |L| n.
-void rotate(const Model& m, const Vec3& n, double momentum, const Turn& t, Vec3& a, Vec3& w) {
-  a = a * (1 - t.versine) + n.cross(a) * t.sine + n * (n.dot(a) * t.versine);
-  a *= 1 / a.norm();
-  w = momentum * (n * m.rod.inverse_inertia_perp +
-                  (m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) * n.dot(a) * a);
-}
-
-// rotate() for two rods at once, lane by lane the same operations in the same order (Eigen's
-// cross, dot and norm as they evaluate for 3-vectors: dot = (x x' + y y') + z z'), so every rod
-// ends bitwise where rotate() leaves it; the two lanes run in one SSE2 register.
+// Rodrigues' formula for two rods at once, each lane in one SSE2 register: the axis a turned about
+// the unit vector n (the flight's L / |L|) by the flight's angle, then the angular velocity of a
+// symmetric top with that axis and angular momentum |L| n. Each lane's operations are the same
+// whatever the other lane holds, so a rod ends where it would alone.
 void rotate_two(const Model& m, const RodFlights::Flight& f0, const RodFlights::Flight& f1,
                 Vec3& a0, Vec3& w0, Vec3& a1, Vec3& w1) {
   using Lane = Eigen::Array2d;
@@ -66,6 +58,11 @@ void rotate_two(const Model& m, const RodFlights::Flight& f0, const RodFlights::
              wz = momentum * (nz * ip + spin * bz);
   a0 = Vec3(bx[0], by[0], bz[0]), a1 = Vec3(bx[1], by[1], bz[1]);
   w0 = Vec3(wx[0], wy[0], wz[0]), w1 = Vec3(wx[1], wy[1], wz[1]);
+}
+
+// One rod: the same in both lanes.
+void rotate(const Model& m, const RodFlights::Flight& f, Vec3& a, Vec3& w) {
+  rotate_two(m, f, f, a, w, a, w);
 }
 
 } // namespace
@@ -108,9 +105,7 @@ void free_flight_rods(const Model& m, RodState& rods, double dt, RodFlights& fli
   }
   if (k < turning.size()) {
     const std::size_t r = std::size_t(turning[k]);
-    const RodFlights::Flight& f = flights.flight[r];
-    rotate(m, f.unit_momentum, f.momentum, {f.sine, f.versine}, rods.axis[r],
-           rods.angular_velocity[r]);
+    rotate(m, flights.flight[r], rods.axis[r], rods.angular_velocity[r]);
   }
 }
 
@@ -123,10 +118,10 @@ RodMotion fly_rod(const Model& m, const RodMotion& rod, double t) {
       rod_angular_momentum(m.rod.inertia_perp, m.rod.inertia_axis, rod.angular_velocity, rod.axis);
   const double momentum = L.norm(), angle = momentum * t / m.rod.inertia_perp;
   if (momentum > 0) {
-    Turn turned = turn(std::abs(angle));
-    if (angle < 0)
-      turned.sine = -turned.sine;
-    rotate(m, L * (1 / momentum), momentum, turned, out.axis, out.angular_velocity);
+    const Turn turned = turn(std::abs(angle));
+    const RodFlights::Flight f{L * (1 / momentum), momentum, angle < 0 ? -turned.sine : turned.sine,
+                               turned.versine, true};
+    rotate(m, f, out.axis, out.angular_velocity);
   }
   return out;
 }

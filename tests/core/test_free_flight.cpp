@@ -93,11 +93,11 @@ TEST(FreeFlight, LargeTurnsPerStepAreExactToo) {
 }
 
 TEST(FreeFlight, RodsTurnedInPairsAsEachAlone) {
-  // free_flight_rods turns the rods two at a time in one SIMD register (and an odd one out
-  // alone): lane by lane the same operations, so five rods flown together, one of them not
-  // spinning, end bitwise where each ends flown alone. (Checked to fail with the pairs' squared
-  // norm summed in another order: rods 0 and 1 differ after 1,000 steps. The versine term summed
-  // in another order went unseen: it is ~1e-8 of the axis, its last bits lost in the sum.)
+  // free_flight_rods turns the rods two at a time in one SIMD register (an odd one out, and a
+  // rod alone, in both lanes): each lane's operations do not depend on the other's, so five rods
+  // flown together, one of them not spinning, end bitwise where each ends flown alone. (Checked
+  // to fail with the second lane's axis taking one component from the first: rods 1 and 4, the
+  // second lanes of the two pairs, differ after 1,000 steps.)
   const Model m = model_with({{"rods", {{"count", 5}}}, {"box", {{"L", 4}}}});
   std::mt19937_64 rng(3);
   std::normal_distribution<double> spin(0, 60);
