@@ -88,18 +88,10 @@ std::int64_t test_pair(const Model& m, const Spheres& s, NeighbourList& list, st
 }
 
 // Sphere i (centre c) touching the base or the lid at `plate_z` with surface gap `gap` < 0.
-Contact plate_contact(const Model& m, const Spheres& s, std::size_t i, bool base, const Centre& c,
-                      double plate_z, double gap) {
-  return {base ? ContactKind::base : ContactKind::lid,
-          std::int32_t(i),
-          -1,
-          s.body(i),
-          -1,
-          base ? Vec3(Vec3::UnitZ()) : Vec3(-Vec3::UnitZ()),
-          Vec3(c[0], c[1], plate_z),
-          gap,
-          plate_material(m, s, i),
-          Vec3::Zero()};
+Contact sphere_plate_contact(const Model& m, const Spheres& s, std::size_t i, bool base,
+                             const Centre& c, double plate_z, double gap) {
+  return plate_contact(base, std::int32_t(i), s.body(i), c[0], c[1], plate_z, gap,
+                       plate_material(m, s, i));
 }
 
 struct WallBounds {
@@ -141,11 +133,11 @@ std::int64_t test_bead_plates(const Model& m, const Spheres& s, std::size_t i, c
                                      : out;
   bool touching = false;
   if (below < 0) {
-    plates.push_back(plate_contact(m, s, i, true, c, w.base_z, below));
+    plates.push_back(sphere_plate_contact(m, s, i, true, c, w.base_z, below));
     touching = true;
   }
   if (above < 0) {
-    plates.push_back(plate_contact(m, s, i, false, c, w.lid_z, above));
+    plates.push_back(sphere_plate_contact(m, s, i, false, c, w.lid_z, above));
     touching = true;
   }
   if (touching)
@@ -167,9 +159,9 @@ void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const
     const Centre c = s.rod_sphere_centre(rod, k);
     const auto [below, above] = plate_gaps(m, w, c[2], s.rod_radius[rod * s.per_rod + k]);
     if (below < 0)
-      out.push_back(plate_contact(m, s, rod * s.per_rod + k, true, c, w.base_z, below));
+      out.push_back(sphere_plate_contact(m, s, rod * s.per_rod + k, true, c, w.base_z, below));
     if (above < 0)
-      out.push_back(plate_contact(m, s, rod * s.per_rod + k, false, c, w.lid_z, above));
+      out.push_back(sphere_plate_contact(m, s, rod * s.per_rod + k, false, c, w.lid_z, above));
   }
 }
 
@@ -299,6 +291,20 @@ std::uint64_t schedule_misses(const Model& m, const Spheres& s, const NeighbourL
 }
 
 } // namespace
+
+Contact plate_contact(bool base, std::int32_t sphere, std::int32_t body, double x, double y,
+                      double plate_z, double gap, const Material& material) {
+  return {base ? ContactKind::base : ContactKind::lid,
+          sphere,
+          -1,
+          body,
+          -1,
+          base ? Vec3(Vec3::UnitZ()) : Vec3(-Vec3::UnitZ()),
+          Vec3(x, y, plate_z),
+          gap,
+          material,
+          Vec3::Zero()};
+}
 
 // Isolated contacts first (as found), then the others by (part, first sphere, kind, second
 // sphere), where the parts are sphere pairs, plates, lateral walls. An isolated contact has both

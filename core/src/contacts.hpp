@@ -88,4 +88,9 @@ void find_contacts(const Model& model, const Spheres& spheres, NeighbourList& li
 void order_contacts(const Model& model, const std::vector<Contact>& contacts, ContactOrder& order,
                     ContactScratch& scratch);
 
+// Sphere `sphere` of body `body`, its centre at (x, y) in the plane, touching the base (`base`)
+// or the lid at height plate_z with surface gap `gap` (mm, negative when overlapping).
+Contact plate_contact(bool base, std::int32_t sphere, std::int32_t body, double x, double y,
+                      double plate_z, double gap, const Material& material);
+
 } // namespace rodbead

@@ -119,16 +119,8 @@ Contact rod_plate_contact(const Model& m, const State& s, std::size_t r, SphereP
   const std::size_t per_rod = m.rod.radius.size();
   const Vec3 centre = s.rods.position[r] + m.rod.offset[std::size_t(p.k)] * s.rods.axis[r];
   const double plate_z = m.base_height(t) + (p.side > 0 ? 0 : m.gap);
-  return {p.side > 0 ? ContactKind::base : ContactKind::lid,
-          std::int32_t(r * per_rod + std::size_t(p.k)),
-          -1,
-          std::int32_t(r),
-          -1,
-          Vec3(0, 0, p.side),
-          Vec3(centre.x(), centre.y(), plate_z),
-          gap,
-          m.rod_plate,
-          Vec3::Zero()};
+  return plate_contact(p.side > 0, std::int32_t(r * per_rod + std::size_t(p.k)), std::int32_t(r),
+                       centre.x(), centre.y(), plate_z, gap, m.rod_plate);
 }
 
 struct InTime {
