@@ -117,7 +117,7 @@ void set_rod_motion(State& s, std::size_t r, const RodMotion& rod) {
 Contact rod_plate_contact(const Model& m, const State& s, std::size_t r, SpherePlate p, double t,
                           double gap) {
   const std::size_t per_rod = m.rod.radius.size();
-  const Vec3 centre = s.rods.position[r] + m.rod.offset[std::size_t(p.k)] * s.rods.axis[r];
+  const Vec3 centre = sphere_centre(m, s, int(r), p.k);
   const double plate_z = m.base_height(t) + (p.side > 0 ? 0 : m.gap);
   return plate_contact(p.side > 0, std::int32_t(r * per_rod + std::size_t(p.k)), std::int32_t(r),
                        centre.x(), centre.y(), plate_z, gap, m.rod_plate);
