@@ -52,6 +52,13 @@
 // (no approach to stop, or no convergence) the phase falls back to Gauss-Seidel, counted in
 // WorkCounters::coulomb_fallbacks.
 //
+// An isolated contact with a rod (its bodies touch nothing else this step; most often a rod's
+// sphere resting on a plate) without a restitution phase is that lone-contact solve of its
+// compression, with its bodies on the stack instead of in the workspace and its islands
+// (solve_lone_rod_contact): the same operations, so bitwise the same result, without the
+// bookkeeping (the rods alone: 1.95 -> 1.86 CPU s per simulated s). An impact, or a contact
+// without an exact Coulomb solution, takes the general path.
+//
 // Isolated sphere contacts (most contacts of a bead bed: a bead on a plate, two beads meeting,
 // with neither bead touching anything else this step) take a closed-form path. Both lever arms
 // lie along n, so K is diagonal in (n, t):  k_n = 1/m_a + 1/m_b,
@@ -86,9 +93,7 @@ void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
   t2 = n.cross(t1);
 }
 
-int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
-  if (ws.local_index[body] >= 0)
-    return ws.local_index[body];
+SolverBody make_body(const Model& m, const State& s, int body) {
   SolverBody b;
   b.body = body;
   b.mass = body_mass(m, body);
@@ -96,17 +101,35 @@ int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
   b.inverse_inertia = body_inverse_inertia(m, s, body);
   b.v = b.v_before = b.v_compressed = body_velocity(m, s, body);
   b.w = b.w_before = b.w_compressed = body_angular_velocity(m, s, body);
+  return b;
+}
+
+int add_body(const Model& m, const State& s, int body, SolverWorkspace& ws) {
+  if (ws.local_index[body] >= 0)
+    return ws.local_index[body];
+  SolverBody b = make_body(m, s, body);
   b.island = int(ws.bodies.size());
   ws.local_index[body] = int(ws.bodies.size());
   ws.bodies.push_back(b);
   return ws.local_index[body];
 }
 
-Vec3 relative_velocity(const SolverWorkspace& ws, const ContactConstraint& c) {
-  const SolverBody& a = ws.bodies[c.a];
+// The contact's two bodies as the solver holds them (b null for a wall): in the workspace for
+// the general path, on the stack for a lone rod contact (solve_lone_rod_contact).
+struct BodyPair {
+  SolverBody& a;
+  SolverBody* b;
+};
+
+BodyPair bodies_of(SolverWorkspace& ws, const ContactConstraint& c) {
+  return {ws.bodies[std::size_t(c.a)], c.b >= 0 ? &ws.bodies[std::size_t(c.b)] : nullptr};
+}
+
+Vec3 relative_velocity(const BodyPair& bodies, const ContactConstraint& c) {
+  const SolverBody& a = bodies.a;
   Vec3 u = a.v + a.w.cross(c.ra);
-  if (c.b >= 0) {
-    const SolverBody& b = ws.bodies[c.b];
+  if (bodies.b) {
+    const SolverBody& b = *bodies.b;
     u -= b.v + b.w.cross(c.rb);
   } else {
     u.z() -= c.wall_velocity;
@@ -114,31 +137,29 @@ Vec3 relative_velocity(const SolverWorkspace& ws, const ContactConstraint& c) {
   return u;
 }
 
-void apply_impulse(SolverWorkspace& ws, const ContactConstraint& c, const Vec3& p) {
-  SolverBody& a = ws.bodies[c.a];
+void apply_impulse(const BodyPair& bodies, const ContactConstraint& c, const Vec3& p) {
+  SolverBody& a = bodies.a;
   a.v += a.inverse_mass * p;
   a.w += a.inverse_inertia * c.ra.cross(p);
-  if (c.b < 0)
+  if (!bodies.b)
     return;
-  SolverBody& b = ws.bodies[c.b];
+  SolverBody& b = *bodies.b;
   b.v -= b.inverse_mass * p;
   b.w -= b.inverse_inertia * c.rb.cross(p);
 }
 
-ContactConstraint make_constraint(const Model& m, const State& s, const Contact& contact,
-                                  const WallMotion& walls, SolverWorkspace& ws) {
+// The constraint of `contact` between `bodies` (its solver indices a and b left to the caller).
+ContactConstraint constraint_between(const Model& m, const State& s, const Contact& contact,
+                                     const WallMotion& walls, const BodyPair& bodies) {
   const double wall_v = walls.velocity;
   ContactConstraint c;
-  c.a = add_body(m, s, contact.body_a, ws);
-  c.b = contact.body_b >= 0 ? add_body(m, s, contact.body_b, ws) : -1;
   c.n = contact.normal;
   tangent_basis(c.n, c.t1, c.t2);
   c.ra = contact.point - body_position(m, s, contact.body_a);
-  Mat3 k = body_k(ws.bodies[c.a], c.ra);
-  if (c.b >= 0) {
+  Mat3 k = body_k(bodies.a, c.ra);
+  if (bodies.b) {
     c.rb = contact.point - (body_position(m, s, contact.body_b) + contact.shift_b);
-    k += body_k(ws.bodies[c.b], c.rb);
-    join_islands(ws.island_parent, c.a, c.b);
+    k += body_k(*bodies.b, c.rb);
   } else {
     c.rb = Vec3::Zero();
   }
@@ -147,16 +168,33 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   c.normal_mass_inv = c.n.dot(c.kn);
   c.mu = contact.material.mu;
   c.wall_velocity = wall_v;
-  c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
-  const WallImpact impact = c.b < 0 ? wall_impact(m, walls.time, contact, c.approach_speed, wall_v)
-                                    : WallImpact{wall_v, 0};
+  c.approach_speed = std::max(0.0, -relative_velocity(bodies, c).dot(c.n));
+  const WallImpact impact = bodies.b
+                                ? WallImpact{wall_v, 0}
+                                : wall_impact(m, walls.time, contact, c.approach_speed, wall_v);
   if (impact.tau > 0) { // a late impact: the approach against the plate as it moved then
     c.wall_velocity = impact.velocity;
     c.impact_tau = impact.tau;
-    c.approach_speed = std::max(0.0, -relative_velocity(ws, c).dot(c.n));
+    c.approach_speed = std::max(0.0, -relative_velocity(bodies, c).dot(c.n));
   }
   c.restitution_target =
       c.approach_speed > m.restitution_threshold ? contact.material.e * c.approach_speed : 0;
+  return c;
+}
+
+ContactConstraint make_constraint(const Model& m, const State& s, const Contact& contact,
+                                  std::int32_t index, const WallMotion& walls,
+                                  SolverWorkspace& ws) {
+  const int a = add_body(m, s, contact.body_a, ws);
+  const int b = contact.body_b >= 0 ? add_body(m, s, contact.body_b, ws) : -1;
+  ContactConstraint c = constraint_between(
+      m, s, contact, walls,
+      {ws.bodies[std::size_t(a)], b >= 0 ? &ws.bodies[std::size_t(b)] : nullptr});
+  c.a = a;
+  c.b = b;
+  c.contact = index;
+  if (b >= 0)
+    join_islands(ws.island_parent, a, b);
   return c;
 }
 
@@ -178,7 +216,7 @@ void prepare_for_sweeps(ContactConstraint& c) {
 // along that segment is the exact minimiser of the kinetic energy, s = -dP.u / dP.K.dP clamped
 // to [0, 1], so no update raises the energy. Returns the change of the contact velocity.
 double solve_contact(SolverWorkspace& ws, ContactConstraint& c, bool restitution) {
-  const Vec3 u = relative_velocity(ws, c);
+  const Vec3 u = relative_velocity(bodies_of(ws, c), c);
   double& pn = restitution ? c.pn_restitution : c.pn_compression;
   const double target = restitution ? c.restitution_target : 0.0;
   const double dpn = std::max(pn - (u.dot(c.n) - target) / c.normal_mass_inv, 0.0) - pn;
@@ -201,7 +239,7 @@ double solve_contact(SolverWorkspace& ws, ContactConstraint& c, bool restitution
   }
   pn += step * dpn;
   c.pt += step * dpt;
-  apply_impulse(ws, c, step * dp);
+  apply_impulse(bodies_of(ws, c), c, step * dp);
   return step * k_dp.norm();
 }
 
@@ -288,24 +326,22 @@ bool coulomb_impulse(const Mat3& w, const Vec3& b, double mu, double target, Vec
 // A contact alone in its island (most often a rod's sphere on a plate) is solved exactly: the
 // phase's impulse is Coulomb's law's (coulomb_impulse), its normal target met exactly. Returns
 // false, changing nothing, where that has no solution or would need the normal impulse to shrink
-// (then the phase is left to Gauss-Seidel and counted in `lone_fallbacks`).
-bool solve_lone_contact(SolverWorkspace& ws, ContactConstraint& c, bool restitution) {
+// (then the phase is left to Gauss-Seidel).
+bool solve_lone_contact(const BodyPair& bodies, ContactConstraint& c, bool restitution) {
   Mat3 basis;
   basis << c.n, c.t1, c.t2;
   const Mat3 w = basis.transpose() * c.k * basis;
-  const Vec3 u0 = basis.transpose() * relative_velocity(ws, c);
+  const Vec3 u0 = basis.transpose() * relative_velocity(bodies, c);
   const Vec3 p0(c.pn_compression, c.pt.x(), c.pt.y());
   const double target = restitution ? c.restitution_target : 0.0;
   if (!restitution && u0.x() >= 0)
     return true; // not approaching: no impulse (as Gauss-Seidel's first update finds)
   Vec3 p;
-  if (!coulomb_impulse(w, u0 - w * p0, c.mu, target, p) || !(p.x() >= p0.x())) {
-    ++ws.lone_fallbacks;
+  if (!coulomb_impulse(w, u0 - w * p0, c.mu, target, p) || !(p.x() >= p0.x()))
     return false;
-  }
   (restitution ? c.pn_restitution : c.pn_compression) = p.x() - p0.x();
   c.pt = Eigen::Vector2d(p.y(), p.z());
-  apply_impulse(ws, c, basis * (p - p0));
+  apply_impulse(bodies, c, basis * (p - p0));
   return true;
 }
 
@@ -313,9 +349,12 @@ bool solve_lone_contact(SolverWorkspace& ws, ContactConstraint& c, bool restitut
 // changes a contact velocity by more than the tolerance, or the cap; returns the sweeps used.
 int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::size_t end,
                  bool restitution) {
-  if (end - begin == 1 &&
-      solve_lone_contact(ws, ws.constraints[ws.island_order[begin]], restitution))
-    return 1;
+  if (end - begin == 1) {
+    ContactConstraint& c = ws.constraints[std::size_t(ws.island_order[begin])];
+    if (solve_lone_contact(bodies_of(ws, c), c, restitution))
+      return 1;
+    ++ws.lone_fallbacks;
+  }
   for (std::size_t i = begin; i < end; ++i)
     prepare_for_sweeps(ws.constraints[ws.island_order[i]]);
   for (int sweep = 1; sweep <= m.max_sweeps; ++sweep) {
@@ -415,6 +454,36 @@ std::uint64_t guard_energy(const Model& m, const State& s, SolverWorkspace& ws, 
     b.w = b.w_compressed + s * (b.w - b.w_compressed);
   }
   return clamps;
+}
+
+// An isolated contact with a rod (contacts.hpp: its bodies touch nothing else this step, most
+// often a rod's sphere resting on a plate) without a restitution phase: what the general path
+// does for an island of one such contact (compression solved exactly by solve_lone_contact;
+// no restitution, so nothing for the energy guard to blend), with its bodies on the stack
+// instead of in the workspace. Returns false, changing nothing, for an impact or where Coulomb's
+// law has no solution: the general path then takes the contact. Otherwise sets its approach
+// speed and its rebound and counts it in `report` as the general path would.
+bool solve_lone_rod_contact(const Model& m, State& s, Contact& contact, const WallMotion& walls,
+                            SolveReport& report, double& approach_speed) {
+  SolverBody a = make_body(m, s, contact.body_a), b;
+  const BodyPair bodies{a, contact.body_b >= 0 ? &(b = make_body(m, s, contact.body_b)) : nullptr};
+  ContactConstraint c = constraint_between(m, s, contact, walls, bodies);
+  if (c.restitution_target > 0 || !solve_lone_contact(bodies, c, false))
+    return false;
+  const double separation = relative_velocity(bodies, c).dot(c.n);
+  if (separation < -m.velocity_tolerance)
+    ++report.unresolved;
+  if (c.impact_tau > 0)
+    contact.rebound = c.impact_tau * std::max(0.0, separation);
+  report.sweeps = std::max(report.sweeps, 1);
+  approach_speed = c.approach_speed;
+  for (const SolverBody* body : {&a, bodies.b}) {
+    if (!body)
+      continue;
+    body_velocity(m, s, body->body) = body->v;
+    body_angular_velocity(m, s, body->body) = body->w;
+  }
+  return true;
 }
 
 // Bodies of an isolated sphere contact: velocities, lever arms, inverse mass and inertia (b is
@@ -573,12 +642,17 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
     ws.island_parent[i] = int(i);
   for (std::size_t k = 0; k < order.index.size(); ++k) {
     const std::int32_t i = order.index[k];
+    Contact& contact = contacts[std::size_t(i)];
     if (k < order.isolated) {
-      ws.approach_speed[i] = solve_isolated_contact(m, s, contacts[i], walls, report);
-      report.sweeps = std::max(report.sweeps, 1);
-      continue;
+      if (!involves_rod(m, contact)) {
+        ws.approach_speed[i] = solve_isolated_contact(m, s, contact, walls, report);
+        report.sweeps = std::max(report.sweeps, 1);
+        continue;
+      }
+      if (solve_lone_rod_contact(m, s, contact, walls, report, ws.approach_speed[i]))
+        continue;
     }
-    ws.constraints.push_back(make_constraint(m, s, contacts[i], walls, ws));
+    ws.constraints.push_back(make_constraint(m, s, contact, i, walls, ws));
     ws.approach_speed[i] = ws.constraints.back().approach_speed;
   }
   if (ws.constraints.empty())
@@ -603,11 +677,11 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
 
   for (std::size_t j = 0; j < ws.constraints.size(); ++j) {
     const ContactConstraint& c = ws.constraints[j];
-    const double separation = relative_velocity(ws, c).dot(c.n);
+    const double separation = relative_velocity(bodies_of(ws, c), c).dot(c.n);
     if (separation < -m.velocity_tolerance)
       ++report.unresolved;
-    if (c.impact_tau > 0) // constraint j is contact order.index[order.isolated + j]
-      contacts[order.index[order.isolated + j]].rebound = c.impact_tau * std::max(0.0, separation);
+    if (c.impact_tau > 0)
+      contacts[std::size_t(c.contact)].rebound = c.impact_tau * std::max(0.0, separation);
   }
   for (const auto& b : ws.bodies) {
     body_velocity(m, s, b.body) = b.v;

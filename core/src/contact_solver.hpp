@@ -24,7 +24,8 @@ struct SolverBody {
 
 // One contact as the solver sees it (Box2D's b2ContactConstraint).
 struct ContactConstraint {
-  int a, b; // solver-body indices; b = -1 for a wall
+  int a, b;             // solver-body indices; b = -1 for a wall
+  std::int32_t contact; // index in the contact list
   Vec3 n, t1, t2, ra, rb;
   Mat3 k;                       // relative-velocity change per unit impulse
   Vec3 kn;                      // K n
@@ -69,8 +70,14 @@ struct WallMotion {
   double time, velocity;
 };
 
+// Whether a rod takes part in the contact.
+inline bool involves_rod(const Model& model, const Contact& c) {
+  return is_rod(model, c.body_a) || (c.body_b >= 0 && is_rod(model, c.body_b));
+}
+
 // Resolves velocities for `contacts` against the walls' motion, visiting them in `order`
-// (contacts.hpp): the isolated sphere contacts in closed form, the others by Gauss-Seidel.
+// (contacts.hpp): the isolated sphere contacts in closed form, the isolated rod contacts without
+// an impact exactly, the others by Gauss-Seidel (a contact alone in its island exactly).
 // Writes the new velocities into `state`.
 SolveReport solve_contacts(const Model& model, State& state, std::vector<Contact>& contacts,
                            const ContactOrder& order, const WallMotion& walls, SolverWorkspace& ws);

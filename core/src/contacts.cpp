@@ -307,8 +307,8 @@ Contact plate_contact(bool base, std::int32_t sphere, std::int32_t body, double 
 }
 
 // Isolated contacts first (as found), then the others by (part, first sphere, kind, second
-// sphere), where the parts are sphere pairs, plates, lateral walls. An isolated contact has both
-// bodies beads (or a bead and a wall) with this one contact.
+// sphere), where the parts are sphere pairs, plates, lateral walls. An isolated contact's bodies
+// (one or two) have this one contact.
 void order_contacts(const Model& m, const std::vector<Contact>& contacts, ContactOrder& order,
                     ContactScratch& scratch) {
   std::vector<int>& count = scratch.contacts_of_body;
@@ -318,12 +318,12 @@ void order_contacts(const Model& m, const std::vector<Contact>& contacts, Contac
     if (c.body_b >= 0)
       ++count[c.body_b];
   }
-  auto lone_bead = [&](int body) { return std::size_t(body) >= m.rod_count && count[body] == 1; };
+  auto lone = [&](int body) { return count[body] == 1; };
   order.index.clear();
   scratch.keys.clear();
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];
-    if (lone_bead(c.body_a) && (c.body_b < 0 || lone_bead(c.body_b))) {
+    if (lone(c.body_a) && (c.body_b < 0 || lone(c.body_b))) {
       order.index.push_back(std::int32_t(i));
       continue;
     }

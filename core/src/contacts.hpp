@@ -4,9 +4,10 @@
 // wall. Only the pairs and spheres whose schedule says they could touch are tested
 // (neighbour_list.hpp), and the contacts are listed in the order they were found, which depends
 // on the schedules' history. The order in which the solver visits them is a ContactOrder, in two
-// parts. First the isolated contacts: a bead-bead or bead-wall contact whose beads touch nothing
-// else this step. Each is solved on its own in closed form (contact_solver.cpp), so their order
-// cannot change any result. Then every other contact, in an order that depends only on the
+// parts. First the isolated contacts: a contact whose bodies touch nothing else this step (most
+// often a bead or a rod on a plate). Each is solved on its own, a sphere pair's in closed form,
+// a rod's exactly (contact_solver.cpp), so their order cannot change any result. Then every
+// other contact, in an order that depends only on the
 // configuration (sphere pairs by their sphere ids, then plate contacts, then lateral-wall
 // contacts, by sphere), so that the Gauss-Seidel solver's result is reproducible (and a run
 // resumed from a checkpoint, with fresh schedules, is bitwise the uninterrupted one).

@@ -245,6 +245,23 @@ const std::vector<Island>& group_islands(const std::vector<Contact>& contacts,
   return ws.islands;
 }
 
+// An isolated contact with a rod: the sweeps of project_overlaps for an island of this one
+// contact (a Jacobi sweep moves each body by its one correction, as a Gauss-Seidel sweep does),
+// without the islands' bookkeeping. The rod turns with its move, so the overlap is removed to
+// first order at each sweep: two sweeps in most cases.
+double project_lone_rod_contact(const Model& m, State& s, const Contact& c, double base_z,
+                                double lid_z, int sweeps) {
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    const Push p = contact_push(m, s, c, base_z, lid_z);
+    if (!p.needed)
+      break;
+    move_body(m, s, c.body_a, p.ra, p.push);
+    if (c.body_b >= 0)
+      move_body(m, s, c.body_b, p.rb, -p.push);
+  }
+  return -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c);
+}
+
 } // namespace
 
 double project_isolated_contact(const Model& m, State& s, const Contact& c, double base_z,
@@ -271,11 +288,14 @@ double project_isolated_contact(const Model& m, State& s, const Contact& c, doub
 double project_overlaps(const Model& m, State& s, const std::vector<Contact>& contacts,
                         const ContactOrder& order, double base_z, double lid_z, int sweeps,
                         ProjectionWorkspace& ws) {
-  // An isolated sphere contact shares no body with any other: one move removes it exactly.
+  // An isolated contact shares no body with any other: one move removes a sphere pair's exactly.
   double worst = 0;
-  for (std::size_t k = 0; k < order.isolated; ++k)
-    worst =
-        std::max(worst, project_isolated_contact(m, s, contacts[order.index[k]], base_z, lid_z));
+  for (std::size_t k = 0; k < order.isolated; ++k) {
+    const Contact& c = contacts[std::size_t(order.index[k])];
+    worst = std::max(worst, involves_rod(m, c)
+                                ? project_lone_rod_contact(m, s, c, base_z, lid_z, sweeps)
+                                : project_isolated_contact(m, s, c, base_z, lid_z));
+  }
   ws.local_index.resize(m.rod_count + m.bead_count, -1);
   for (const Island& island : group_islands(contacts, order, ws)) {
     bool moved = true;

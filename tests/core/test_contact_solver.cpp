@@ -175,7 +175,13 @@ Model impact_model(double mu, double e, int partner) {
         {{"particle_particle", {{"mu", mu}, {"e", e}}}, {"rod_plate", {{"mu", mu}, {"e", e}}}}}});
 }
 
-double random_impact(std::mt19937_64& rng, const Model& m, int partner) {
+// The state of random_impact, with the base's height and velocity.
+struct RandomContact {
+  State state;
+  double base_z = -1e3, wall_v = 0;
+};
+
+RandomContact random_contact(std::mt19937_64& rng, const Model& m, int partner) {
   State s = rodbead::testing::empty_state(m);
   std::uniform_real_distribution<double> u(-1, 1);
   std::uniform_int_distribution<int> pick(0, 12);
@@ -208,9 +214,14 @@ double random_impact(std::mt19937_64& rng, const Model& m, int partner) {
     base_z = lowest + 1e-7;
     wall_v = 50 * u(rng);
   }
-  const double before = kinetic_energy(m, s, wall_v);
-  resolve(m, s, base_z, wall_v);
-  return (kinetic_energy(m, s, wall_v) - before) / before;
+  return {s, base_z, wall_v};
+}
+
+double random_impact(std::mt19937_64& rng, const Model& m, int partner) {
+  RandomContact c = random_contact(rng, m, partner);
+  const double before = kinetic_energy(m, c.state, c.wall_v);
+  resolve(m, c.state, c.base_z, c.wall_v);
+  return (kinetic_energy(m, c.state, c.wall_v) - before) / before;
 }
 
 } // namespace
@@ -350,4 +361,66 @@ TEST(ContactSolver, RodsLoneFrictionlessContactFollowsNewtonsLaw) {
     EXPECT_NEAR(impact.u_after.z(), 0.3 * approach, 1e-9 * impact.u_before.norm());
     EXPECT_NEAR(std::hypot(impact.impulse.x(), impact.impulse.y()), 0, 1e-12 * impact.impulse.z());
   }
+}
+
+TEST(ContactSolver, IsolatedRodContactsTakeTheGeneralPathsResultBitwise) {
+  // A contact whose bodies touch nothing else, with a rod and without an impact, is solved and
+  // projected on its own (contact_solver.cpp's solve_lone_rod_contact, overlap_projection.cpp's
+  // project_lone_rod_contact) rather than as an island of one contact in the general path. The
+  // operations are the same, so the velocities, positions and axes must be bitwise the same.
+  // Random rod-bead and rod-rod contacts 1e-7 mm deep, rod-base 1e-3 mm, with e = 0 (no restitution
+  // phase) and mu in {0, 0.03, 10} (sliding and sticking); those where the pair's sphere also
+  // overlaps a neighbour of the rod's sphere are not isolated and left out.
+  std::mt19937_64 rng(31);
+  int isolated = 0;
+  for (double mu : {0.0, 0.03, 10.0})
+    for (int partner = 0; partner < 3; ++partner) {
+      const Model m = impact_model(mu, 0.0, partner);
+      for (int i = 0; i < 50; ++i) {
+        RandomContact start = random_contact(rng, m, partner);
+        if (partner == 2)
+          start.base_z += 1e-3; // 1 um deep: the projection needs more than one sweep
+        Spheres spheres;
+        NeighbourList list;
+        init_spheres(m, spheres, 0);
+        init_neighbour_list(m, list);
+        update_spheres(m, start.state, spheres);
+        refresh_neighbour_list(m, start.state, spheres, list, 0);
+        std::vector<Contact> found, lone_plate;
+        std::vector<RestingContact> resting;
+        ContactOrder order;
+        ContactScratch scratch;
+        ContactCounts counts;
+        find_contacts(m, spheres, list, start.base_z, 1e3, 0, found, lone_plate, resting, order,
+                      scratch, counts);
+        if (found.size() != 1)
+          continue; // a sphere of a pair overlapping two of a rod's: no isolated contact
+        ASSERT_EQ(order.isolated, 1u);
+        ++isolated;
+        auto resolve_with = [&](const ContactOrder& o) {
+          State s = start.state;
+          std::vector<Contact> contacts = found;
+          SolverWorkspace ws;
+          ProjectionWorkspace projection;
+          solve_contacts(m, s, contacts, o, {s.time, start.wall_v}, ws);
+          project_overlaps(m, s, contacts, o, start.base_z, 1e3, m.position_sweeps, projection);
+          return s;
+        };
+        ContactOrder general = order;
+        general.isolated = 0;
+        const State a = resolve_with(order), b = resolve_with(general);
+        for (std::size_t r = 0; r < a.rods.size(); ++r) {
+          EXPECT_EQ(a.rods.position[r], b.rods.position[r]);
+          EXPECT_EQ(a.rods.axis[r], b.rods.axis[r]);
+          EXPECT_EQ(a.rods.velocity[r], b.rods.velocity[r]);
+          EXPECT_EQ(a.rods.angular_velocity[r], b.rods.angular_velocity[r]);
+        }
+        for (std::size_t k = 0; k < a.beads.size(); ++k) {
+          EXPECT_EQ(a.beads.position[k], b.beads.position[k]);
+          EXPECT_EQ(a.beads.velocity[k], b.beads.velocity[k]);
+          EXPECT_EQ(a.beads.angular_velocity[k], b.beads.angular_velocity[k]);
+        }
+      }
+    }
+  EXPECT_GE(isolated, 150) << isolated; // of 450 (measured: 193)
 }
