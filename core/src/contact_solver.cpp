@@ -41,23 +41,23 @@
 // followed by tau of free flight (wall_impact, contact_solver.hpp; the projection then leaves the
 // rebound u_n' tau); "end_of_step" solves it against the plate's velocity V(now).
 //
-// A contact alone in its island (most often a rod's sphere on a plate: 7 of the flock's 8 islands
-// per step) is solved exactly instead, phase by phase (coulomb_impulse): the normal target is
-// reached exactly, and the friction either sticks or slides exactly opposite to the final slip
-// (maximal dissipation), a root in one variable. That is the law the Gauss-Seidel fixed point
-// stands for; Gauss-Seidel with its energy line search can stall short of it on an eccentric
-// contact (the line search stops at a zero step although the impulse is not Coulomb's: in random
-// rod-plate impacts with e = 0, 5 % ended "sticking" while still slipping at up to 3 mm/s, and
-// one still approaching; tests/core/test_contact_solver.cpp). Where the exact law has no solution
-// (no approach to stop, or no convergence) the phase falls back to Gauss-Seidel, counted in
-// WorkCounters::coulomb_fallbacks.
+// A contact alone in its island (most often a rod's sphere on a plate: 7.6 of the flock's 8.5
+// islands per step, most of them now off the workspace, below) is solved exactly instead, phase
+// by phase (coulomb_impulse): the normal target is reached exactly, and the friction either sticks
+// or slides exactly opposite to the final slip (maximal dissipation), a root in one variable. That
+// is the law the Gauss-Seidel fixed point stands for; Gauss-Seidel with its energy line search can
+// stall short of it on an eccentric contact (the line search stops at a zero step although the
+// impulse is not Coulomb's: in random rod-plate impacts with e = 0, 5 % ended "sticking" while
+// still slipping at up to 3 mm/s, and one still approaching; tests/core/test_contact_solver.cpp).
+// Where the exact law has no solution (no approach to stop, or no convergence) the phase falls back
+// to Gauss-Seidel, counted in WorkCounters::coulomb_fallbacks.
 //
 // An isolated contact with a rod (its bodies touch nothing else this step; most often a rod's
 // sphere resting on a plate) without a restitution phase is that lone-contact solve of its
 // compression, with its bodies on the stack instead of in the workspace and its islands
 // (solve_lone_rod_contact): the same operations, so bitwise the same result, without the
-// bookkeeping (the rods alone: 1.95 -> 1.86 CPU s per simulated s). An impact, or a contact
-// without an exact Coulomb solution, takes the general path.
+// bookkeeping (the rods alone: 1.95 -> 1.86 CPU s per simulated s). A contact with a restitution
+// phase, or one without an exact Coulomb solution, takes the general path.
 //
 // Isolated sphere contacts (most contacts of a bead bed: a bead on a plate, two beads meeting,
 // with neither bead touching anything else this step) take a closed-form path. Both lever arms
@@ -460,9 +460,10 @@ std::uint64_t guard_energy(const Model& m, const State& s, SolverWorkspace& ws, 
 // often a rod's sphere resting on a plate) without a restitution phase: what the general path
 // does for an island of one such contact (compression solved exactly by solve_lone_contact;
 // no restitution, so nothing for the energy guard to blend), with its bodies on the stack
-// instead of in the workspace. Returns false, changing nothing, for an impact or where Coulomb's
-// law has no solution: the general path then takes the contact. Otherwise sets its approach
-// speed and its rebound and counts it in `report` as the general path would.
+// instead of in the workspace. Returns false, changing nothing, for a contact with a restitution
+// target or where Coulomb's law has no solution: the general path then takes the contact.
+// Otherwise sets its approach speed and its rebound and counts it in `report` as the general
+// path would.
 bool solve_lone_rod_contact(const Model& m, State& s, Contact& contact, const WallMotion& walls,
                             SolveReport& report, double& approach_speed) {
   SolverBody a = make_body(m, s, contact.body_a), b;

@@ -76,8 +76,8 @@ inline bool involves_rod(const Model& model, const Contact& c) {
 }
 
 // Resolves velocities for `contacts` against the walls' motion, visiting them in `order`
-// (contacts.hpp): the isolated sphere contacts in closed form, the isolated rod contacts without
-// an impact exactly, the others by Gauss-Seidel (a contact alone in its island exactly).
+// (contacts.hpp): the isolated sphere contacts in closed form, the isolated rod contacts without a
+// restitution phase exactly, the others by Gauss-Seidel (a contact alone in its island exactly).
 // Writes the new velocities into `state`.
 SolveReport solve_contacts(const Model& model, State& state, std::vector<Contact>& contacts,
                            const ContactOrder& order, const WallMotion& walls, SolverWorkspace& ws);
@@ -158,9 +158,10 @@ struct ProjectionWorkspace {
 
 // Removes residual overlap by moving bodies along contact normals (Jacobi, then Gauss-Seidel
 // sweeps: overlap_projection.cpp). Velocities are untouched, so no kinetic energy is added.
-// Contacts are visited in `order` (contacts.hpp); an isolated sphere contact shares no body with
-// another and is removed exactly in one move. Returns the largest remaining overlap divided by
-// the smaller diameter of the pair.
+// Contacts are visited in `order` (contacts.hpp); an isolated contact shares no body with another:
+// a sphere pair's is removed exactly in one move, a rod's by the sweeps of an island of one
+// without the islands' bookkeeping. Returns the largest remaining overlap divided by the smaller
+// diameter of the pair.
 double project_overlaps(const Model& model, State& state, const std::vector<Contact>& contacts,
                         const ContactOrder& order, double base_z, double lid_z, int sweeps,
                         ProjectionWorkspace& ws);

@@ -3,6 +3,7 @@
 // raises the kinetic energy" over random eccentric rod impacts with friction.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "contact_solver.hpp"
@@ -363,14 +364,56 @@ TEST(ContactSolver, RodsLoneFrictionlessContactFollowsNewtonsLaw) {
   }
 }
 
+namespace {
+
+// Whether two vectors hold the same bits (EXPECT_EQ would take -0 for +0).
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
+}
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// What one resolution of a contact list gives: the state, the report, the approach speeds (read
+// by the plate noise), the rebounds, the projection's remaining overlap, and how many contacts
+// went to the general path.
+struct Resolution {
+  State state;
+  SolveReport report;
+  std::vector<double> approach;
+  std::vector<Contact> contacts;
+  double overlap;
+  std::size_t general;
+};
+
+Resolution resolve_in_order(const Model& m, const State& start, const std::vector<Contact>& found,
+                            const ContactOrder& order, double base_z, double wall_v) {
+  Resolution r{start, {}, {}, found, 0, 0};
+  SolverWorkspace ws;
+  ProjectionWorkspace projection;
+  r.report = solve_contacts(m, r.state, r.contacts, order, {r.state.time, wall_v}, ws);
+  r.approach = ws.approach_speed;
+  r.general = ws.constraints.size();
+  r.overlap =
+      project_overlaps(m, r.state, r.contacts, order, base_z, 1e3, m.position_sweeps, projection);
+  return r;
+}
+
+} // namespace
+
 TEST(ContactSolver, IsolatedRodContactsTakeTheGeneralPathsResultBitwise) {
-  // A contact whose bodies touch nothing else, with a rod and without an impact, is solved and
-  // projected on its own (contact_solver.cpp's solve_lone_rod_contact, overlap_projection.cpp's
-  // project_lone_rod_contact) rather than as an island of one contact in the general path. The
-  // operations are the same, so the velocities, positions and axes must be bitwise the same.
-  // Random rod-bead and rod-rod contacts 1e-7 mm deep, rod-base 1e-3 mm, with e = 0 (no restitution
-  // phase) and mu in {0, 0.03, 10} (sliding and sticking); those where the pair's sphere also
-  // overlaps a neighbour of the rod's sphere are not isolated and left out.
+  // A contact whose bodies touch nothing else, with a rod and without a restitution phase, is
+  // solved and projected on its own (contact_solver.cpp's solve_lone_rod_contact,
+  // overlap_projection.cpp's project_lone_rod_contact) rather than as an island of one contact in
+  // the general path. The operations are the same, so everything must be bitwise the same: the
+  // velocities, positions and axes, the solve's report, the approach speed the noise reads, the
+  // rebound and the projection's remaining overlap. Random rod-bead and rod-rod contacts 1e-7 mm
+  // deep, rod-base 1e-3 mm, with e = 0 and mu in {0, 0.03, 10} (sliding and sticking); those
+  // where the pair's sphere also overlaps a neighbour of the rod's sphere are not isolated and
+  // left out. (Checked to fail: the fast path solving its contact twice, 49 differences. Not
+  // covered: a late impact whose corrected approach falls below the restitution threshold, the
+  // only case with a rebound on this path; lateral walls; other islands beside it.)
   std::mt19937_64 rng(31);
   int isolated = 0;
   for (double mu : {0.0, 0.03, 10.0})
@@ -397,29 +440,33 @@ TEST(ContactSolver, IsolatedRodContactsTakeTheGeneralPathsResultBitwise) {
           continue; // a sphere of a pair overlapping two of a rod's: no isolated contact
         ASSERT_EQ(order.isolated, 1u);
         ++isolated;
-        auto resolve_with = [&](const ContactOrder& o) {
-          State s = start.state;
-          std::vector<Contact> contacts = found;
-          SolverWorkspace ws;
-          ProjectionWorkspace projection;
-          solve_contacts(m, s, contacts, o, {s.time, start.wall_v}, ws);
-          project_overlaps(m, s, contacts, o, start.base_z, 1e3, m.position_sweeps, projection);
-          return s;
-        };
         ContactOrder general = order;
         general.isolated = 0;
-        const State a = resolve_with(order), b = resolve_with(general);
-        for (std::size_t r = 0; r < a.rods.size(); ++r) {
-          EXPECT_EQ(a.rods.position[r], b.rods.position[r]);
-          EXPECT_EQ(a.rods.axis[r], b.rods.axis[r]);
-          EXPECT_EQ(a.rods.velocity[r], b.rods.velocity[r]);
-          EXPECT_EQ(a.rods.angular_velocity[r], b.rods.angular_velocity[r]);
+        const Resolution a =
+            resolve_in_order(m, start.state, found, order, start.base_z, start.wall_v);
+        const Resolution b =
+            resolve_in_order(m, start.state, found, general, start.base_z, start.wall_v);
+        EXPECT_EQ(a.general, 0u); // the fast path took it
+        EXPECT_EQ(b.general, 1u);
+        const State &x = a.state, &y = b.state;
+        for (std::size_t r = 0; r < x.rods.size(); ++r) {
+          EXPECT_TRUE(same_bits(x.rods.position[r], y.rods.position[r]));
+          EXPECT_TRUE(same_bits(x.rods.axis[r], y.rods.axis[r]));
+          EXPECT_TRUE(same_bits(x.rods.velocity[r], y.rods.velocity[r]));
+          EXPECT_TRUE(same_bits(x.rods.angular_velocity[r], y.rods.angular_velocity[r]));
         }
-        for (std::size_t k = 0; k < a.beads.size(); ++k) {
-          EXPECT_EQ(a.beads.position[k], b.beads.position[k]);
-          EXPECT_EQ(a.beads.velocity[k], b.beads.velocity[k]);
-          EXPECT_EQ(a.beads.angular_velocity[k], b.beads.angular_velocity[k]);
+        for (std::size_t k = 0; k < x.beads.size(); ++k) {
+          EXPECT_TRUE(same_bits(x.beads.position[k], y.beads.position[k]));
+          EXPECT_TRUE(same_bits(x.beads.velocity[k], y.beads.velocity[k]));
+          EXPECT_TRUE(same_bits(x.beads.angular_velocity[k], y.beads.angular_velocity[k]));
         }
+        EXPECT_EQ(a.report.sweeps, b.report.sweeps);
+        EXPECT_EQ(a.report.unresolved, b.report.unresolved);
+        EXPECT_EQ(a.report.energy_clamps, b.report.energy_clamps);
+        EXPECT_EQ(a.report.coulomb_fallbacks, b.report.coulomb_fallbacks);
+        EXPECT_TRUE(same_bits(a.approach[0], b.approach[0]));
+        EXPECT_TRUE(same_bits(a.contacts[0].rebound, b.contacts[0].rebound));
+        EXPECT_TRUE(same_bits(a.overlap, b.overlap));
       }
     }
   EXPECT_GE(isolated, 150) << isolated; // of 450 (measured: 193)
