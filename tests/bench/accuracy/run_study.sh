@@ -11,7 +11,8 @@
 # late_lone_in_time_fine late_lone_substeps late_lone_substeps_fine late_lone_eps late_escape
 # late_escape_in_time
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
-# late_escape_variants late_long_end_of_step late_variants kick flock_solver tau tau_dt (default:
+# late_escape_variants late_long_end_of_step late_long_finest late_variants kick flock_solver tau
+# tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
@@ -130,6 +131,11 @@ for section in "${sections[@]}"; do
         ((seed > 2)) && [[ $dt == 6.25e-7 || $dt == 3.125e-7 ]] && continue
         run late_long flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 --set beads.area_fraction=0; done; done ;;
+    late_long_finest)  # (iv f): late_long's rods alone at 0.15625 us, seeds 1-2, 16 s (where
+      # 0.3125 us has settled; ~17 CPU min at 74a1370)
+      for ((seed = 1; seed <= 2; ++seed)); do
+        run late_long_finest flock --independent --dt 1.5625e-7 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0; done ;;
     late_order)  # (iv h): does the takeover reach the polar order? The flock state (Phi_r =
       # 0.11, Phi_b = 0.60) in an L = 10 box over 32 s from the aligned start (every rod along +x,
       # at rest), seeds 1-3 at 2.5 and 1.25 us, with the heads' and the senses of motion's polar

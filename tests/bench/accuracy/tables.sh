@@ -323,6 +323,8 @@ late_tables() {
   late_tables "(iv f) The mixture's rods over 8 s from a random start (first_order)" "$d/late_mixture.jsonl"
 [[ ! -s $d/late_long.jsonl ]] ||
   late_tables "(iv f) The rods alone over 32 s from a random start (first_order), 4 s columns" "$d/late_long.jsonl" 4
+[[ ! -s $d/late_long_finest.jsonl ]] ||
+  late_tables "(iv f) The rods alone over 16 s at 0.15625 us (first_order), 4 s columns" "$d/late_long_finest.jsonl" 4
 [[ ! -s $d/late_long_end_of_step.jsonl ]] ||
   late_tables "(iv f) The rods alone over 32 s from a random start (end_of_step), 4 s columns" "$d/late_long_end_of_step.jsonl" 4
 [[ ! -s $d/late_lone.jsonl ]] ||
