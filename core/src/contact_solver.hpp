@@ -1,6 +1,8 @@
 #pragma once
-// Impulse-based resolution of all contacts of one step, simultaneously, by nonsmooth Gauss-Seidel
-// in two phases (compression, then restitution) with an energy guard. The derivation and the
+// Impulse-based resolution of the contacts of one step: the general ones simultaneously, by
+// nonsmooth Gauss-Seidel in two phases (compression, then restitution) with an energy guard, a
+// contact alone in its island exactly, and the isolated ones on their own (closed forms for sphere
+// pairs and resting bead-plate contacts, which step.cpp solves first). The derivation and the
 // reasons for each choice are at the top of contact_solver.cpp.
 #include <algorithm>
 #include <cstdint>
@@ -127,9 +129,10 @@ inline double plate_approach(double side, double wall_velocity, double v_z) {
 // Resolves one resting contact of a bead (brought to the current step) with the base (side 1)
 // or the lid (side -1) at surface gap `gap` < 0: what solve_isolated_contact and
 // project_isolated_contact do for a plate contact without a restitution phase, with the
-// sphere-on-plane K written out. Every resting contact of a bead is solved by it, whether the
-// bead rides or not, so that the result depends on the state alone (a run resumed from a
-// checkpoint starts with no riders).
+// sphere-on-plane K written out. Wherever riders are allowed (NeighbourList::riders_allowed),
+// every lone resting bead-plate contact (contacts.hpp: in a periodic box) is solved by it,
+// whether the bead rides or not, so that the result depends on the state alone (a run resumed
+// from a checkpoint starts with no riders).
 void solve_resting_contact(const Model& model, State& state, std::size_t bead, double side,
                            double gap, double wall_velocity);
 // The same for the riders' resting contacts (contacts.hpp), each bead brought forward first.

@@ -2,7 +2,7 @@
 // A timing wheel: items (pair or sphere indices) filed under the step at which they are due.
 // An item can be filed more than once (when it is brought forward); only the entry whose step
 // matches the item's current due step counts, so every item is handled at most once per step.
-// Items due more than kFine steps ahead are filed under the multiple of kCoarse at or before
+// Items due kFine or more steps ahead are filed under the multiple of kCoarse at or before
 // their step (tested a little early, never late): filing then writes to a few dozen slots
 // whose ends stay in cache, instead of scattering over all of them.
 #include <algorithm>

@@ -2,12 +2,16 @@
 //   1. free flight      rods: ballistic motion and torque-free rotation over dt (beads fly in
 //                       closed form from their anchors, spheres.hpp: no per-bead work)
 //   2. plates           base and lid move to t + dt
-//   3. spheres          rods' sphere centres from the rod poses (beads are their own sphere)
-//   4. neighbours       Verlet list rebuilt when some sphere could have moved half the skin
+//   3. spheres          the tests' views of the rod poses and bead anchors (a sphere's centre
+//                       is computed when a test needs it, spheres.hpp)
+//   4. neighbours       when the drift bound passes half the skin, the spheres' moves are
+//                       measured and the Verlet list rebuilt if they pass 0.8 of it
 //   5. narrow phase     the pairs and walls whose schedules say they could touch are tested
 //   6. solve            impulses: compression, restitution, energy guard (contact_solver.cpp);
 //                       the lone plate contacts (contacts.hpp) solved and moved first, one
-//                       bead at a time
+//                       bead at a time; with solver.late_impacts = "time_of_impact" the steps
+//                       of rods touching only the plates are redone first, each with its own
+//                       solves, noise and projections (rod_impacts.hpp)
 //   7. noise            rotational kicks at rod-plate impacts (plate_noise.cpp)
 //   8. projection       residual overlap removed without touching velocities
 //   9. reschedule       the schedules of the bodies that took part in a contact take the change
