@@ -247,8 +247,8 @@ const std::vector<Island>& group_islands(const std::vector<Contact>& contacts,
 
 // An isolated contact with a rod: the sweeps of project_overlaps for an island of this one
 // contact (a Jacobi sweep moves each body by its one correction, as a Gauss-Seidel sweep does),
-// without the islands' bookkeeping. The rod turns with its move, so the overlap is removed to
-// first order at each sweep: two sweeps in most cases.
+// without the islands' bookkeeping. The rod turns with its move, so a move removes the overlap
+// only to first order, and the sweeps go on until none is left (or the cap).
 double project_lone_rod_contact(const Model& m, State& s, const Contact& c, double base_z,
                                 double lid_z, int sweeps) {
   for (int sweep = 0; sweep < sweeps; ++sweep) {
