@@ -412,8 +412,9 @@ TEST(ContactSolver, IsolatedRodContactsTakeTheGeneralPathsResultBitwise) {
   // deep, rod-base 1e-3 mm, with e = 0 and mu in {0, 0.03, 10} (sliding and sticking); those
   // where the pair's sphere also overlaps a neighbour of the rod's sphere are not isolated and
   // left out. (Checked to fail: the fast path solving its contact twice, 49 differences. Not
-  // covered: a late impact whose corrected approach falls below the restitution threshold, the
-  // only case with a rebound on this path; lateral walls; other islands beside it.)
+  // covered here or below: a late impact whose corrected approach falls below the restitution
+  // threshold, the only case with a rebound on this path. Lateral walls and other islands beside
+  // it: the next test.)
   std::mt19937_64 rng(31);
   int isolated = 0;
   for (double mu : {0.0, 0.03, 10.0})
@@ -470,4 +471,93 @@ TEST(ContactSolver, IsolatedRodContactsTakeTheGeneralPathsResultBitwise) {
       }
     }
   EXPECT_GE(isolated, 150) << isolated; // of 450 (measured: 193)
+}
+
+TEST(ContactSolver, IsolatedRodContactsBesideAnImpactIslandAndOnAWallAreBitwise) {
+  // The same comparison in one scene with two isolated rod contacts, one on the base and one on
+  // a circular lateral wall (e = 0 for both, so no restitution phase), beside an island of two
+  // beads, one on the base, hit by the other (e = 0.3: a restitution phase, so the energy guard
+  // runs over the island's bodies): taking the rods' contacts off the workspace must change
+  // nothing, the beads' island included. 20 random sets of velocities. (Checked to fail: the
+  // fast path solving its contact twice, 6 differences.)
+  const Model m = model_with({{"rods", {{"count", 2}}},
+                              {"beads", {{"count", 2}}},
+                              {"box", {{"L", 4}}},
+                              {"boundary", {{"type", "circle"}}},
+                              {"plates", {{"lid", false}, {"amplitude", 0.0}}},
+                              {"gravity", 0},
+                              {"materials",
+                               {{"particle_particle", {{"mu", 0.05}, {"e", 0.3}}},
+                                {"rod_plate", {{"mu", 0.03}, {"e", 0.0}}},
+                                {"rod_boundary", {{"mu", 0.01}, {"e", 0.0}}},
+                                {"bead_wall", {{"mu", 0.01}, {"e", 0.3}}}}}});
+  const double centre = 0.5 * m.box_length, base_z = 0;
+  const std::size_t head = m.rod.radius.size() - 1;
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 20; ++i) {
+    State s = rodbead::testing::empty_state(m);
+    // Rod 0 lies on the base, its lowest (tail) sphere 1e-3 mm deep, its head 0.1 mm up.
+    const Vec3 axis0 = Vec3(1, 0.2 * u(rng), 0.05).normalized();
+    s.rods.axis[0] = axis0;
+    const double tail_z = m.rod.radius[0] - 1e-3;
+    s.rods.position[0] = Vec3(centre, centre - 3, tail_z) - m.rod.offset[0] * axis0;
+    s.rods.velocity[0] = Vec3(5 * u(rng), 5 * u(rng), -1 - u(rng));
+    s.rods.angular_velocity[0] = 20 * Vec3(u(rng), u(rng), u(rng));
+    // Rod 1 along +x through the centre, higher up, its head sphere 1e-4 mm into the outer wall.
+    const Vec3 axis1(1, 0, 0);
+    s.rods.axis[1] = axis1;
+    const double head_x = centre + m.boundary_outer_radius - m.rod.radius[head] + 1e-4;
+    s.rods.position[1] = Vec3(head_x - m.rod.offset[head], centre, 3);
+    s.rods.velocity[1] = Vec3(3 + u(rng), u(rng), u(rng));
+    s.rods.angular_velocity[1] = 20 * Vec3(u(rng), u(rng), u(rng));
+    // Bead 0 on the base, bead 1 hitting it from above and the side.
+    const double r = m.bead_radius;
+    s.beads.position[0] = Vec3(centre - 4, centre, r - 1e-6);
+    const double rise = 0.3, reach = std::sqrt(4 * r * r - rise * rise) - 1e-6;
+    s.beads.position[1] = s.beads.position[0] + Vec3(reach, 0, rise);
+    s.beads.velocity[0] = Vec3(u(rng), u(rng), -1);
+    s.beads.velocity[1] = Vec3(-20 + u(rng), u(rng), -5 + u(rng));
+    s.beads.angular_velocity[1] = 50 * Vec3(u(rng), u(rng), u(rng));
+    Spheres spheres;
+    NeighbourList list;
+    init_spheres(m, spheres, 0);
+    init_neighbour_list(m, list);
+    update_spheres(m, s, spheres);
+    refresh_neighbour_list(m, s, spheres, list, 0);
+    std::vector<Contact> found, lone_plate;
+    std::vector<RestingContact> resting;
+    ContactOrder order;
+    ContactScratch scratch;
+    ContactCounts counts;
+    find_contacts(m, spheres, list, base_z, 1e3, 0, found, lone_plate, resting, order, scratch,
+                  counts);
+    ASSERT_EQ(found.size(), 4u); // rod-base, rod-wall, bead-base, bead-bead
+    ASSERT_EQ(order.isolated, 2u);
+    ContactOrder general = order;
+    general.isolated = 0;
+    const Resolution a = resolve_in_order(m, s, found, order, base_z, 0);
+    const Resolution b = resolve_in_order(m, s, found, general, base_z, 0);
+    EXPECT_EQ(a.general, 2u); // the beads' island
+    EXPECT_EQ(b.general, 4u);
+    EXPECT_GT(a.report.sweeps, 2); // the beads' island needed sweeps and a restitution phase
+    const State &x = a.state, &y = b.state;
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_TRUE(same_bits(x.rods.position[k], y.rods.position[k])) << i;
+      EXPECT_TRUE(same_bits(x.rods.axis[k], y.rods.axis[k])) << i;
+      EXPECT_TRUE(same_bits(x.rods.velocity[k], y.rods.velocity[k])) << i;
+      EXPECT_TRUE(same_bits(x.rods.angular_velocity[k], y.rods.angular_velocity[k])) << i;
+      EXPECT_TRUE(same_bits(x.beads.position[k], y.beads.position[k])) << i;
+      EXPECT_TRUE(same_bits(x.beads.velocity[k], y.beads.velocity[k])) << i;
+      EXPECT_TRUE(same_bits(x.beads.angular_velocity[k], y.beads.angular_velocity[k])) << i;
+    }
+    EXPECT_EQ(a.report.sweeps, b.report.sweeps);
+    EXPECT_EQ(a.report.unresolved, b.report.unresolved);
+    EXPECT_EQ(a.report.energy_clamps, b.report.energy_clamps);
+    for (std::size_t c = 0; c < found.size(); ++c) {
+      EXPECT_TRUE(same_bits(a.approach[c], b.approach[c]));
+      EXPECT_TRUE(same_bits(a.contacts[c].rebound, b.contacts[c].rebound));
+    }
+    EXPECT_TRUE(same_bits(a.overlap, b.overlap));
+  }
 }
