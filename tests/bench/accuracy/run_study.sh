@@ -11,8 +11,8 @@
 # late_lone_in_time_fine late_lone_substeps late_lone_substeps_fine late_lone_eps late_escape
 # late_escape_in_time
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
-# late_escape_variants late_long_end_of_step late_long_finest late_variants kick flock_solver tau
-# tau_dt (default:
+# late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more
+# late_long_fine_more late_variants kick flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
@@ -135,6 +135,14 @@ for section in "${sections[@]}"; do
       # 0.3125 us has settled; ~17 CPU min at 74a1370)
       for ((seed = 1; seed <= 2; ++seed)); do
         run late_long_finest flock --independent --dt 1.5625e-7 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0; done ;;
+    late_long_finest_more|late_long_fine_more)  # (iv f): seeds 3-4 of late_long_finest, at
+      # 0.15625 us (_finest_more) and at 0.3125 us (_fine_more), for four starts at each (~21 and
+      # ~10 CPU min at 81d304c)
+      dt=1.5625e-7
+      [[ $section == late_long_fine_more ]] && dt=3.125e-7
+      for ((seed = 3; seed <= 4; ++seed)); do
+        run "$section" flock --independent --dt $dt --seeds $seed:$seed --seconds 16 \
           --transient 0 --block 0.5 --set beads.area_fraction=0; done ;;
     late_order)  # (iv h): does the takeover reach the polar order? The flock state (Phi_r =
       # 0.11, Phi_b = 0.60) in an L = 10 box over 32 s from the aligned start (every rod along +x,

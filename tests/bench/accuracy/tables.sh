@@ -325,6 +325,16 @@ late_tables() {
   late_tables "(iv f) The rods alone over 32 s from a random start (first_order), 4 s columns" "$d/late_long.jsonl" 4
 [[ ! -s $d/late_long_finest.jsonl ]] ||
   late_tables "(iv f) The rods alone over 16 s at 0.15625 us (first_order), 4 s columns" "$d/late_long_finest.jsonl" 4
+if [[ -s $d/late_long_finest_more.jsonl && -s $d/late_long_fine_more.jsonl ]]; then
+  # four starts at each step: seeds 1-2 of late_long (0.3125 us, its first 16 s) and of
+  # late_long_finest, seeds 3-4 of the _more sections
+  four=$(mktemp)
+  jq -c 'select(.dt == 3.125e-7 and .seed <= 2) | .seconds = 16 | .rod_reversed_blocks |= .[0:32]
+         | .rod_along_blocks |= .[0:32]' "$d/late_long.jsonl" > "$four"
+  cat "$d/late_long_finest.jsonl" "$d/late_long_finest_more.jsonl" "$d/late_long_fine_more.jsonl" >> "$four"
+  late_tables "(iv f) The rods alone over 16 s at 0.3125 and 0.15625 us, four starts each (first_order), 4 s columns" "$four" 4
+  rm -f "$four"
+fi
 [[ ! -s $d/late_long_end_of_step.jsonl ]] ||
   late_tables "(iv f) The rods alone over 32 s from a random start (end_of_step), 4 s columns" "$d/late_long_end_of_step.jsonl" 4
 [[ ! -s $d/late_lone.jsonl ]] ||
