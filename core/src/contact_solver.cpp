@@ -198,6 +198,22 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
   return c;
 }
 
+// What the solve left of a constraint: counted as unresolved if still approaching faster than the
+// tolerance, and a late impact's rebound (the separation times its lateness) kept in its contact.
+void record_outcome(const Model& m, const BodyPair& bodies, const ContactConstraint& c,
+                    Contact& contact, SolveReport& report) {
+  const double separation = relative_velocity(bodies, c).dot(c.n);
+  if (separation < -m.velocity_tolerance)
+    ++report.unresolved;
+  if (c.impact_tau > 0)
+    contact.rebound = c.impact_tau * std::max(0.0, separation);
+}
+
+void write_back(const Model& m, State& s, const SolverBody& b) {
+  body_velocity(m, s, b.body) = b.v;
+  body_angular_velocity(m, s, b.body) = b.w;
+}
+
 // The tangential effective mass (T^T K T)^-1 that Gauss-Seidel needs, computed the first time a
 // sweep visits the contact: a contact alone in its island is solved exactly without it.
 void prepare_for_sweeps(ContactConstraint& c) {
@@ -471,19 +487,12 @@ bool solve_lone_rod_contact(const Model& m, State& s, Contact& contact, const Wa
   ContactConstraint c = constraint_between(m, s, contact, walls, bodies);
   if (c.restitution_target > 0 || !solve_lone_contact(bodies, c, false))
     return false;
-  const double separation = relative_velocity(bodies, c).dot(c.n);
-  if (separation < -m.velocity_tolerance)
-    ++report.unresolved;
-  if (c.impact_tau > 0)
-    contact.rebound = c.impact_tau * std::max(0.0, separation);
+  record_outcome(m, bodies, c, contact, report);
   report.sweeps = std::max(report.sweeps, 1);
   approach_speed = c.approach_speed;
-  for (const SolverBody* body : {&a, bodies.b}) {
-    if (!body)
-      continue;
-    body_velocity(m, s, body->body) = body->v;
-    body_angular_velocity(m, s, body->body) = body->w;
-  }
+  write_back(m, s, a);
+  if (bodies.b)
+    write_back(m, s, b);
   return true;
 }
 
@@ -676,17 +685,10 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
   report.coulomb_fallbacks = ws.lone_fallbacks;
   ws.lone_fallbacks = 0;
 
-  for (std::size_t j = 0; j < ws.constraints.size(); ++j) {
-    const ContactConstraint& c = ws.constraints[j];
-    const double separation = relative_velocity(bodies_of(ws, c), c).dot(c.n);
-    if (separation < -m.velocity_tolerance)
-      ++report.unresolved;
-    if (c.impact_tau > 0)
-      contacts[std::size_t(c.contact)].rebound = c.impact_tau * std::max(0.0, separation);
-  }
+  for (const ContactConstraint& c : ws.constraints)
+    record_outcome(m, bodies_of(ws, c), c, contacts[std::size_t(c.contact)], report);
   for (const auto& b : ws.bodies) {
-    body_velocity(m, s, b.body) = b.v;
-    body_angular_velocity(m, s, b.body) = b.w;
+    write_back(m, s, b);
     ws.local_index[b.body] = -1;
   }
   return report;

@@ -175,6 +175,14 @@ bool jacobi_sweep(const Model& m, State& s, const std::vector<Contact>& contacts
   return moved;
 }
 
+// Moves the contact's bodies apart by push `p` (body a by p.push at p.ra, b by the opposite at
+// p.rb).
+void push_apart(const Model& m, State& s, const Contact& c, const Push& p) {
+  move_body(m, s, c.body_a, p.ra, p.push);
+  if (c.body_b >= 0)
+    move_body(m, s, c.body_b, p.rb, -p.push);
+}
+
 // One Gauss-Seidel sweep over an island's contacts in the given direction. Returns false if
 // nothing overlapped.
 bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& contacts,
@@ -189,9 +197,7 @@ bool gauss_seidel_sweep(const Model& m, State& s, const std::vector<Contact>& co
     if (!p.needed)
       continue;
     moved = true;
-    move_body(m, s, c.body_a, p.ra, p.push);
-    if (c.body_b >= 0)
-      move_body(m, s, c.body_b, p.rb, -p.push);
+    push_apart(m, s, c, p);
   }
   return moved;
 }
@@ -255,9 +261,7 @@ double project_lone_rod_contact(const Model& m, State& s, const Contact& c, doub
     const Push p = contact_push(m, s, c, base_z, lid_z);
     if (!p.needed)
       break;
-    move_body(m, s, c.body_a, p.ra, p.push);
-    if (c.body_b >= 0)
-      move_body(m, s, c.body_b, p.rb, -p.push);
+    push_apart(m, s, c, p);
   }
   return -current_geometry(m, s, c, base_z, lid_z).gap / smaller_diameter(m, c);
 }
