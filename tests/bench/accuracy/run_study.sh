@@ -12,7 +12,8 @@
 # late_escape_in_time
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more
-# late_long_fine_more late_variants kick flock_solver tau tau_dt (default:
+# late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick flock_solver
+# tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
@@ -144,6 +145,15 @@ for section in "${sections[@]}"; do
       for ((seed = 3; seed <= 4; ++seed)); do
         run "$section" flock --independent --dt $dt --seeds $seed:$seed --seconds 16 \
           --transient 0 --block 0.5 --set beads.area_fraction=0; done ;;
+    late_probe_rod_rod_mu0|late_probe_rod_rod_e0)  # (iv f): what drives the collective's
+      # takeover: late_long's rods alone at 0.3125 us, seeds 1-2, 12 s, with frictionless
+      # (mu = 0) or perfectly inelastic (e = 0) rod-rod contacts (~6 CPU min each at 2502e96)
+      material=mu=0
+      [[ $section == late_probe_rod_rod_e0 ]] && material=e=0
+      for ((seed = 1; seed <= 2; ++seed)); do
+        run "$section" flock --independent --dt 3.125e-7 --seeds $seed:$seed --seconds 12 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 \
+          --set materials.particle_particle.$material; done ;;
     late_order)  # (iv h): does the takeover reach the polar order? The flock state (Phi_r =
       # 0.11, Phi_b = 0.60) in an L = 10 box over 32 s from the aligned start (every rod along +x,
       # at rest), seeds 1-3 at 2.5 and 1.25 us, with the heads' and the senses of motion's polar

@@ -335,6 +335,11 @@ if [[ -s $d/late_long_finest_more.jsonl && -s $d/late_long_fine_more.jsonl ]]; t
   late_tables "(iv f) The rods alone over 16 s at 0.3125 and 0.15625 us, four starts each (first_order), 4 s columns" "$four" 4
   rm -f "$four"
 fi
+for probe in mu0 e0; do
+  [[ ! -s $d/late_probe_rod_rod_$probe.jsonl ]] ||
+    late_tables "(iv f) The rods alone over 12 s at 0.3125 us with rod-rod ${probe/0/ = 0} (first_order), 4 s columns" \
+      "$d/late_probe_rod_rod_$probe.jsonl" 4
+done
 [[ ! -s $d/late_long_end_of_step.jsonl ]] ||
   late_tables "(iv f) The rods alone over 32 s from a random start (end_of_step), 4 s columns" "$d/late_long_end_of_step.jsonl" 4
 [[ ! -s $d/late_lone.jsonl ]] ||
