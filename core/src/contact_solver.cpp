@@ -121,8 +121,12 @@ struct BodyPair {
   SolverBody* b;
 };
 
+BodyPair workspace_pair(SolverWorkspace& ws, int a, int b) {
+  return {ws.bodies[std::size_t(a)], b >= 0 ? &ws.bodies[std::size_t(b)] : nullptr};
+}
+
 BodyPair bodies_of(SolverWorkspace& ws, const ContactConstraint& c) {
-  return {ws.bodies[std::size_t(c.a)], c.b >= 0 ? &ws.bodies[std::size_t(c.b)] : nullptr};
+  return workspace_pair(ws, c.a, c.b);
 }
 
 Vec3 relative_velocity(const BodyPair& bodies, const ContactConstraint& c) {
@@ -187,9 +191,7 @@ ContactConstraint make_constraint(const Model& m, const State& s, const Contact&
                                   SolverWorkspace& ws) {
   const int a = add_body(m, s, contact.body_a, ws);
   const int b = contact.body_b >= 0 ? add_body(m, s, contact.body_b, ws) : -1;
-  ContactConstraint c = constraint_between(
-      m, s, contact, walls,
-      {ws.bodies[std::size_t(a)], b >= 0 ? &ws.bodies[std::size_t(b)] : nullptr});
+  ContactConstraint c = constraint_between(m, s, contact, walls, workspace_pair(ws, a, b));
   c.a = a;
   c.b = b;
   c.contact = index;

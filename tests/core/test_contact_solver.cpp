@@ -18,28 +18,38 @@ using rodbead::testing::model_with;
 
 namespace {
 
-// Finds and resolves the contacts of `s` once, with plates far away unless asked for.
-std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_v = 0) {
+// The contacts of `s` as the narrow phase finds them at a first step, the base at base_z and the
+// lid far away.
+struct FoundContacts {
+  std::vector<Contact> contacts, lone_plate;
+  ContactOrder order;
+};
+
+FoundContacts find_once(const Model& m, const State& s, double base_z) {
   Spheres spheres;
   NeighbourList list;
   init_spheres(m, spheres, s.step);
   init_neighbour_list(m, list);
   update_spheres(m, s, spheres);
   refresh_neighbour_list(m, s, spheres, list, 0);
-  std::vector<Contact> contacts;
-  ContactOrder order;
+  FoundContacts found;
+  std::vector<RestingContact> resting;
   ContactScratch scratch;
   ContactCounts counts;
-  std::vector<Contact> lone_plate;
-  std::vector<RestingContact> resting;
-  find_contacts(m, spheres, list, base_z, 1e3, 0, contacts, lone_plate, resting, order, scratch,
-                counts);
+  find_contacts(m, spheres, list, base_z, 1e3, 0, found.contacts, found.lone_plate, resting,
+                found.order, scratch, counts);
+  return found;
+}
+
+// Finds and resolves the contacts of `s` once, with plates far away unless asked for.
+std::size_t resolve(const Model& m, State& s, double base_z = -1e3, double wall_v = 0) {
+  FoundContacts found = find_once(m, s, base_z);
   SolverWorkspace ws;
-  solve_contacts(m, s, contacts, order, {s.time, wall_v}, ws);
+  solve_contacts(m, s, found.contacts, found.order, {s.time, wall_v}, ws);
   SolveReport report;
-  for (Contact& c : lone_plate)
+  for (Contact& c : found.lone_plate)
     solve_isolated_contact(m, s, c, {s.time, wall_v}, report);
-  return contacts.size() + lone_plate.size();
+  return found.contacts.size() + found.lone_plate.size();
 }
 
 Model two_beads(double mu, double e) {
@@ -424,19 +434,9 @@ TEST(ContactSolver, IsolatedRodContactsTakeTheGeneralPathsResultBitwise) {
         RandomContact start = random_contact(rng, m, partner);
         if (partner == 2)
           start.base_z += 1e-3; // 1 um deep: the projection needs more than one sweep
-        Spheres spheres;
-        NeighbourList list;
-        init_spheres(m, spheres, 0);
-        init_neighbour_list(m, list);
-        update_spheres(m, start.state, spheres);
-        refresh_neighbour_list(m, start.state, spheres, list, 0);
-        std::vector<Contact> found, lone_plate;
-        std::vector<RestingContact> resting;
-        ContactOrder order;
-        ContactScratch scratch;
-        ContactCounts counts;
-        find_contacts(m, spheres, list, start.base_z, 1e3, 0, found, lone_plate, resting, order,
-                      scratch, counts);
+        const FoundContacts contacts = find_once(m, start.state, start.base_z);
+        const std::vector<Contact>& found = contacts.contacts;
+        const ContactOrder& order = contacts.order;
         if (found.size() != 1)
           continue; // a sphere of a pair overlapping two of a rod's: no isolated contact
         ASSERT_EQ(order.isolated, 1u);
@@ -519,19 +519,9 @@ TEST(ContactSolver, IsolatedRodContactsBesideAnImpactIslandAndOnAWallAreBitwise)
     s.beads.velocity[0] = Vec3(u(rng), u(rng), -1);
     s.beads.velocity[1] = Vec3(-20 + u(rng), u(rng), -5 + u(rng));
     s.beads.angular_velocity[1] = 50 * Vec3(u(rng), u(rng), u(rng));
-    Spheres spheres;
-    NeighbourList list;
-    init_spheres(m, spheres, 0);
-    init_neighbour_list(m, list);
-    update_spheres(m, s, spheres);
-    refresh_neighbour_list(m, s, spheres, list, 0);
-    std::vector<Contact> found, lone_plate;
-    std::vector<RestingContact> resting;
-    ContactOrder order;
-    ContactScratch scratch;
-    ContactCounts counts;
-    find_contacts(m, spheres, list, base_z, 1e3, 0, found, lone_plate, resting, order, scratch,
-                  counts);
+    const FoundContacts contacts = find_once(m, s, base_z);
+    const std::vector<Contact>& found = contacts.contacts;
+    const ContactOrder& order = contacts.order;
     ASSERT_EQ(found.size(), 4u); // rod-base, rod-wall, bead-base, bead-bead
     ASSERT_EQ(order.isolated, 2u);
     ContactOrder general = order;
