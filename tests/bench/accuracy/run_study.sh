@@ -11,7 +11,7 @@
 # late_lone_in_time_fine late_lone_substeps late_lone_substeps_fine late_lone_eps late_escape
 # late_escape_in_time
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
-# late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more
+# late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more late_long_eps0
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick flock_solver
 # tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
@@ -154,6 +154,12 @@ for section in "${sections[@]}"; do
         run "$section" flock --independent --dt 3.125e-7 --seeds $seed:$seed --seconds 12 \
           --transient 0 --block 0.5 --set beads.area_fraction=0 \
           --set materials.particle_particle.$material; done ;;
+    late_long_eps0)  # (iv f): late_long's rods alone without noise (eps = 0), seeds 1-2 at
+      # 0.625 and 0.3125 us, 16 s: the counterpart of the LAMMPS rods of tests/bench/peers/
+      # rods_alone.lmp (~12 CPU min at 43e65ea)
+      for dt in 6.25e-7 3.125e-7; do for ((seed = 1; seed <= 2; ++seed)); do
+        run late_long_eps0 flock --independent --dt $dt --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set noise.eps=0; done; done ;;
     late_order)  # (iv h): does the takeover reach the polar order? The flock state (Phi_r =
       # 0.11, Phi_b = 0.60) in an L = 10 box over 32 s from the aligned start (every rod along +x,
       # at rest), seeds 1-3 at 2.5 and 1.25 us, with the heads' and the senses of motion's polar
