@@ -31,11 +31,16 @@
 //       the single rod of `rod` (18 mm box) knocked off its bouncing cycle: after T0 s, K times
 //       per seed, a kick of size D of type T (along: D mm/s off its speed along the axis; vz: D
 //       mm/s up; tilt: D rad/s about the horizontal perpendicular to the axis; roll: D rad/s about
-//       the axis; the angular kicks alternate in sign), then 30 plate periods recorded and 0.37 ms
+//       the axis; yaw: D rad/s about z; side: D mm/s along the horizontal perpendicular to the
+//       axis; all but along and vz alternate in sign), then 30 plate periods recorded and 0.37 ms
 //       more (so that the next kick falls at another phase); per period after the kick the mean
 //       along-axis speed, the distance lost per kick against the speed over the 30 periods
 //       before the first kick, and the fraction of kicks after which the rod moves tail first
-//       (mean along-axis speed over periods 10-30 negative); means and standard errors over seeds.
+//       (mean along-axis speed over periods 10-30 negative); means and standard errors over seeds;
+//       and the transitions: of the kicks that found the rod head first (over periods 10-30 after
+//       the kick before, or the 30 periods before the first), how many left it tail first, and
+//       the reverse. --kick-shift S lengthens seed i's transient by (i - first) S: without noise
+//       every seed is the same rod, and the shift puts their kicks at other phases of the plates.
 //   accuracy_study tau --eps E --seeds A:B --seconds T [--dt DT] [--sample S] [--transient T0]
 //       single-rod heading: C(t) = <cos(theta(t0 + t) - theta(t0))> over origins and starts, fitted
 //       by exp(-t / tau) (ln C through the origin, t up to where C falls to 0.3 or the window),
@@ -54,6 +59,7 @@
 #include <cstdlib>
 #include <iterator>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -78,7 +84,8 @@ struct Args {
   std::uint64_t seed_first = 1, seed_last = 8;
   std::string kick_type = "tilt"; // kick
   int kicks = 30;                 // kick: per seed
-  bool independent = false;       // flock: a fresh start and transient per seed
+  double kick_shift = 0;    // kick: seed i's transient is longer by (i - first) times this (s)
+  bool independent = false; // flock: a fresh start and transient per seed
   std::vector<std::string> sets;
   std::vector<std::string> transient_sets; // flock --independent: overrides for the transient only
   std::vector<std::string> variants;       // flock: comma-separated key=value lists, one run each
@@ -112,6 +119,8 @@ Args parse(int argc, char** argv) {
       a.kick_type = v;
     else if (k == "--kicks")
       a.kicks = std::stoi(v);
+    else if (k == "--kick-shift")
+      a.kick_shift = std::stod(v);
     else if (k == "--eps")
       a.eps = std::stod(v);
     else if (k == "--max-lag")
@@ -410,8 +419,12 @@ void kick_rod(State& s, const std::string& type, double size, double sign) {
     s.rods.angular_velocity[0] += sign * size * across;
   else if (type == "roll")
     s.rods.angular_velocity[0] += sign * size * a;
+  else if (type == "yaw")
+    s.rods.angular_velocity[0].z() += sign * size;
+  else if (type == "side")
+    s.rods.velocity[0] += sign * size * across;
   else
-    throw std::runtime_error("unknown --kick-type " + type + " (along, vz, tilt, roll)");
+    throw std::runtime_error("unknown --kick-type " + type + " (along, vz, tilt, roll, yaw, side)");
 }
 
 // The mean along-axis speed over `periods` plate periods of `per` steps each, appended to `out`.
@@ -430,6 +443,7 @@ json run_kick(const Args& a) {
   constexpr int kPeriods = 30;
   const std::int64_t offset = steps_for(0.37e-3, a.dt);
   std::vector<double> curve(kPeriods, 0.0), lost, reference, reversed;
+  int from_head = 0, from_tail = 0, head_to_tail = 0, tail_to_head = 0;
   Clock clock;
   for (std::uint64_t seed = a.seed_first; seed <= a.seed_last; ++seed) {
     const Model m = make_model(single_rod_scene(a.dt, seed), a.sets, "kicked rod");
@@ -439,12 +453,14 @@ json run_kick(const Args& a) {
       throw std::runtime_error("kick: the plate period must be a whole number of steps");
     Simulator sim(m);
     clock.start();
-    for (std::int64_t i = 0, n = steps_for(a.transient, a.dt); i < n; ++i)
+    const double transient = a.transient + double(seed - a.seed_first) * a.kick_shift;
+    for (std::int64_t i = 0, n = steps_for(transient, a.dt); i < n; ++i)
       sim.step();
     std::vector<double> before;
     record_periods(sim, kPeriods, per, before);
     const double u0 = mean(before);
     double seed_lost = 0, seed_reversed = 0;
+    bool tail_first = std::accumulate(before.begin() + 10, before.end(), 0.0) < 0;
     for (int k = 0; k < a.kicks; ++k) {
       kick_rod(sim.mutable_state(), a.kick_type, a.kick, k % 2 ? 1.0 : -1.0);
       std::vector<double> after;
@@ -458,6 +474,9 @@ json run_kick(const Args& a) {
         late += p >= 10 ? after[p] : 0.0;
       }
       seed_reversed += late < 0 ? 1.0 / a.kicks : 0.0;
+      (tail_first ? from_tail : from_head) += 1;
+      (tail_first ? tail_to_head : head_to_tail) += (late < 0) != tail_first;
+      tail_first = late < 0;
     }
     clock.stop();
     lost.push_back(seed_lost);
@@ -480,6 +499,11 @@ json run_kick(const Args& a) {
           {"lost_mm_error", standard_error(lost)},
           {"reversed_fraction", mean(reversed)},
           {"reversed_fraction_error", standard_error(reversed)},
+          {"kick_shift", a.kick_shift},
+          {"kicks_from_head_first", from_head},
+          {"head_to_tail", head_to_tail},
+          {"kicks_from_tail_first", from_tail},
+          {"tail_to_head", tail_to_head},
           {"speed_per_period_after", curve},
           {"cpu_s", clock.cpu}};
 }
