@@ -12,9 +12,9 @@
 # late_escape_in_time
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more late_long_eps0
-# late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick flock_solver
-# tau tau_dt (default:
-# all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick,
+# late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
+# kick_transitions late_long_e067 flock_solver tau tau_dt (default:
+# all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
@@ -273,6 +273,29 @@ for section in "${sections[@]}"; do
       for kick in "roll 50" "tilt 20" "vz 20" "along 4"; do for dt in 5e-6 2.5e-6 1.25e-6 6.25e-7; do
         run kick kick --dt "$dt" --seeds 1:12 --kick-type ${kick% *} --kick ${kick#* } --kicks 30 --transient 0.3
       done; done ;;
+    kick_transitions)  # (iv i): the lone rod kicked without noise, 16 seeds 0.4 ms apart x 30
+      # kicks, transitions counted both ways: kick types at 2.5 and 0.625 us (tilt and vz also at
+      # 1.25 and 0.3125 us), with exact impacts and sub-steps, and the rod-plate e (~15 CPU min)
+      kt() { run kick_transitions kick --seeds 1:16 --kicks 30 --transient 0.3 --kick-shift 4e-4 \
+        --set noise.eps=0 "$@"; }
+      for kick in "tilt 20" "vz 20"; do for dt in 2.5e-6 1.25e-6 6.25e-7 3.125e-7; do
+        kt --dt $dt --kick-type ${kick% *} --kick ${kick#* }; done; done
+      for kick in "tilt 5" "vz 5" "roll 50" "yaw 20" "side 20" "along 10"; do
+        for dt in 2.5e-6 6.25e-7; do kt --dt $dt --kick-type ${kick% *} --kick ${kick#* }; done; done
+      for kick in "roll 50" "yaw 20" "side 20" "tilt 20" "vz 20"; do
+        for step in 5e-6:8 2.5e-6:4; do kt --dt ${step%:*} --kick-type ${kick% *} --kick ${kick#* } \
+          --set solver.late_impacts=time_of_impact --set solver.rod_plate_substeps=${step#*:}; done
+      done
+      for e in 0.067 0.08 0.09 0.12 0.15; do for kick in "tilt 20" "side 20"; do
+        kt --dt 2.5e-6 --kick-type ${kick% *} --kick ${kick#* } --set materials.rod_plate.e=$e; done; done
+      for kick in "tilt 20" "vz 20" "side 20" "yaw 20"; do
+        kt --dt 6.25e-7 --kick-type ${kick% *} --kick ${kick#* } --set materials.rod_plate.e=0.067; done ;;
+    late_long_e067)  # (iv i): late_long_eps0's rods alone at the rod-plate e = 0.067 that a
+      # tail-end impact gets in LAMMPS at its nominal 0.1, seeds 1-2 at 0.625 us, 16 s (~6 CPU min)
+      for ((seed = 1; seed <= 2; ++seed)); do
+        run late_long_e067 flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set noise.eps=0 \
+          --set materials.rod_plate.e=0.067; done ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \

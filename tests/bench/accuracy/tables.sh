@@ -327,6 +327,8 @@ late_tables() {
   late_tables "(iv f) The rods alone over 16 s at 0.15625 us (first_order), 4 s columns" "$d/late_long_finest.jsonl" 4
 [[ ! -s $d/late_long_eps0.jsonl ]] ||
   late_tables "(iv f) The rods alone over 16 s without noise (eps = 0), 4 s columns" "$d/late_long_eps0.jsonl" 4
+[[ ! -s $d/late_long_e067.jsonl ]] ||
+  late_tables "(iv i) The rods alone over 16 s without noise at rod-plate e = 0.067, 4 s columns" "$d/late_long_e067.jsonl" 4
 if [[ -s $d/late_long_finest_more.jsonl && -s $d/late_long_fine_more.jsonl ]]; then
   # four starts at each step: seeds 1-2 of late_long (0.3125 us, its first 16 s) and of
   # late_long_finest, seeds 3-4 of the _more sections
