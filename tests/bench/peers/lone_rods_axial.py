@@ -55,7 +55,7 @@ for first in range(0, len(frames) - per, per):
         if first * frame_s >= transient - 1e-9:
             late[rod].append(speeds[-1])
     tail_first = sum(1 for v in speeds if v < 0) / rods
-    print("%6.2f s  tail first %3.0f %%  mean %+6.2f mm/s  rods: %s" %
+    print("%7.3f s  tail first %3.0f %%  mean %+6.2f mm/s  rods: %s" %
           (first * frame_s, 100 * tail_first, sum(speeds) / rods,
            " ".join("%+5.1f" % v for v in speeds)))
 means = [sum(v) / len(v) for v in late if v]
