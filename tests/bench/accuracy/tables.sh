@@ -221,6 +221,15 @@ if [[ -s $d/kick.jsonl ]]; then
   jq -r '"| \(.kick_type) \(.kick) \(if .kick_type == "along" or .kick_type == "vz" then "mm/s" else "rad/s" end) | \(.dt*1e6) | \(.speed_before*1000|round/1000) | \(.lost_mm*1000|round/1000) +- \(.lost_mm_error*1000|round/1000) | \(.reversed_fraction*1000|round/10) +- \(.reversed_fraction_error*1000|round/10) | \(.cpu_s|round) |"' "$d/kick.jsonl"
 fi
 
+if [[ -s $d/kick_transitions.jsonl ]]; then
+  echo
+  echo "### (iv i) The lone rod knocked without noise: transitions between its cycles"
+  echo
+  echo "| kick | dt (us) | settings | head -> tail (of kicks from head first) | tail -> head (of kicks from tail first) | tail first after kicks (%) | CPU s |"
+  echo "|---|---|---|---|---|---|---|"
+  jq -r '"| \(.kick_type) \(.kick) | \(.dt*1e6) | \([.sets[] | select(. != "noise.eps=0")] | join(", ")) | \(.head_to_tail) / \(.kicks_from_head_first) | \(.tail_to_head) / \(.kicks_from_tail_first) | \(.reversed_fraction*1000|round/10) | \(.cpu_s|round) |"' "$d/kick_transitions.jsonl"
+fi
+
 # The default of 8ea12aa and later (solver.late_impacts = first_order): the sections re-run with
 # it, as plot inputs beside end_of_step's (accuracy.gp draws both) and the mixture's table.
 if [[ -s $d/impacts_first_order.jsonl ]]; then

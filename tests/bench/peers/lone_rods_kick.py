@@ -11,8 +11,11 @@ Rod r takes its kicks SHIFT r steps after rod 0 (lone_rods_kick.lmp), kicks GAP 
 
 usage: lone_rods_kick.py DUMP [PERIOD_STEPS=5000] [KICKS=30] [TRANSIENT_STEPS=300000] [SHIFT=400]
                          [GAP=150400]   (the defaults: lone_rods_kick.lmp's at dt = 1 us)"""
-import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lone_rods_axial import along_axis, read_dump  # noqa: E402
 
 path = sys.argv[1]
 per = int(sys.argv[2]) if len(sys.argv) > 2 else 5000
@@ -21,41 +24,18 @@ transient = int(sys.argv[4]) if len(sys.argv) > 4 else 300000
 shift = int(sys.argv[5]) if len(sys.argv) > 5 else 400
 gap = int(sys.argv[6]) if len(sys.argv) > 6 else 150400
 
-frames = {}
-with open(path) as f:
-    lines = f.read().split('\n')
-i = 0
-while i < len(lines):
-    if lines[i].startswith('ITEM: TIMESTEP'):
-        step = int(lines[i + 1])
-        n = int(lines[i + 3])
-        frames[step] = {int(a[0]): (float(a[2]), float(a[3]))
-                        for a in (line.split() for line in lines[i + 9:i + 9 + n])}
-        i += 9 + n
-    else:
-        i += 1
-steps = sorted(frames)
-rods = len(frames[steps[0]]) // 2
+frames = dict(read_dump(path))
+rods = len(next(iter(frames.values()))) // 2
 k0 = transient + 30 * per
-
-
-def along(s0, s1, rod):
-    """Mean speed along the axis (mm/s, head first positive) between frames s0 and s1."""
-    (t0, h0), (t1, h1) = [(frames[s][13 * rod + 1], frames[s][13 * rod + 13]) for s in (s0, s1)]
-    axes = []
-    for t, h in ((t0, h0), (t1, h1)):
-        ax, ay = h[0] - t[0], h[1] - t[1]
-        norm = math.hypot(ax, ay)
-        axes.append((ax / norm, ay / norm))
-    cx = ((t1[0] + h1[0]) - (t0[0] + h0[0])) / 2
-    cy = ((t1[1] + h1[1]) - (t0[1] + h0[1])) / 2
-    return 1e3 * (cx * (axes[0][0] + axes[1][0]) + cy * (axes[0][1] + axes[1][1])) / 2 / \
-        ((s1 - s0) * dt)
-
-
 dt = 1.0 / (200.0 * per)
-period_speeds = lambda start, rod: [along(start + p * per, start + (p + 1) * per, rod)
-                                    for p in range(30)]
+
+
+def period_speeds(start, rod):
+    """The rod's mean speed along its axis (mm/s) in each of the 30 periods from step `start`."""
+    return [1e3 * along_axis(frames[start + p * per], frames[start + (p + 1) * per], rod) /
+            (per * dt) for p in range(30)]
+
+
 reversed_kicks = ht = th = h_before = t_before = 0
 speeds_head, speeds_tail, before_speed = [], [], []
 for rod in range(rods):
