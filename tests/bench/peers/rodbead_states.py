@@ -14,6 +14,7 @@ usage: rodbead_states.py TRAJECTORY.h5 OUT.lmp [--frame K] [--tail-first | --hea
   --head-first   the others
 Rods are taken in order of their distance to the nearest other rod, largest first. Needs h5dump."""
 import math
+import os
 import re
 import subprocess
 import sys
@@ -87,7 +88,9 @@ for r in range(n):
         chosen.append((nearest(r), r, speed))
 chosen.sort(reverse=True)
 chosen = chosen[:min(opts['rods'], opts['grid'] ** 2)]
-com_to_centre = 0.4034357686  # mm, the union's centre of mass to the mean sphere centre (rod.mol)
+# mm from the union's centre of mass to the mean sphere centre: minus rod.mol's `com` line (m)
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'rod.mol')) as mol:
+    com_to_centre = -1e3 * next(float(line.split()[0]) for line in mol if line.rstrip().endswith(' com'))
 lines = ['# rodbead_states.py %s, frame %d (t = %.6f s), %s-first rods: %s' % (
     path, f1, times[f1], opts['sense'], ' '.join('%d (%+.2f mm/s, nearest %.1f mm)' % (r, s, d)
                                                  for d, r, s in chosen)),
