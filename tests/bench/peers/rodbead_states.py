@@ -88,9 +88,10 @@ for r in range(n):
         chosen.append((nearest(r), r, speed))
 chosen.sort(reverse=True)
 chosen = chosen[:min(opts['rods'], opts['grid'] ** 2)]
-# mm from the union's centre of mass to the mean sphere centre: minus rod.mol's `com` line (m)
-with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'rod.mol')) as mol:
-    com_to_centre = -1e3 * next(float(line.split()[0]) for line in mol if line.rstrip().endswith(' com'))
+# mm from the union's centre of mass to the mean sphere centre: minus rod_body.lmp's rb_off (m)
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'rod_body.lmp')) as body:
+    com_to_centre = -1e3 * next(float(line.split()[3]) for line in body
+                                if line.startswith('variable rb_off '))
 lines = ['# rodbead_states.py %s, frame %d (t = %.6f s), %s-first rods: %s' % (
     path, f1, times[f1], opts['sense'], ' '.join('%d (%+.2f mm/s, nearest %.1f mm)' % (r, s, d)
                                                  for d, r, s in chosen)),
