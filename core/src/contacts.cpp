@@ -152,9 +152,30 @@ std::int64_t test_bead_plates(const Model& m, const Spheres& s, std::size_t i, c
   return wait;
 }
 
+// With solver.rod_plate_window tau > 0: the spheres of rod `rod` not yet on a plate that one of
+// its spheres penetrates (`base`, `lid`) but that would reach it within tau at their present
+// approach (0 <= gap < tau u), as contacts now.
+void rod_plate_window_contacts(const Model& m, const Spheres& s, std::size_t rod,
+                               const WallBounds& w, bool base, bool lid,
+                               std::vector<Contact>& out) {
+  const double tau = m.rod_plate_window;
+  const Vec3 &v = s.rod_velocity[rod],
+             axis_rate = s.rod_angular_velocity[rod].cross(s.rod_axis[rod]);
+  for (std::size_t k = 0; k < s.per_rod; ++k) {
+    const Centre c = s.rod_sphere_centre(rod, k);
+    const auto [below, above] = plate_gaps(m, w, c[2], s.rod_radius[rod * s.per_rod + k]);
+    const double u = v.z() + s.rod_signed_offset[k] * axis_rate.z() - w.plate_velocity;
+    if (base && below >= 0 && below < -tau * u)
+      out.push_back(sphere_plate_contact(m, s, rod * s.per_rod + k, true, c, w.base_z, below));
+    if (lid && above >= 0 && above < tau * u)
+      out.push_back(sphere_plate_contact(m, s, rod * s.per_rod + k, false, c, w.lid_z, above));
+  }
+}
+
 // The plate contacts of every sphere of rod `rod`.
 void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const WallBounds& w,
                         std::vector<Contact>& out) {
+  bool base = false, lid = false;
   for (std::size_t k = 0; k < s.per_rod; ++k) {
     const Centre c = s.rod_sphere_centre(rod, k);
     const auto [below, above] = plate_gaps(m, w, c[2], s.rod_radius[rod * s.per_rod + k]);
@@ -162,7 +183,11 @@ void rod_plate_contacts(const Model& m, const Spheres& s, std::size_t rod, const
       out.push_back(sphere_plate_contact(m, s, rod * s.per_rod + k, true, c, w.base_z, below));
     if (above < 0)
       out.push_back(sphere_plate_contact(m, s, rod * s.per_rod + k, false, c, w.lid_z, above));
+    base |= below < 0;
+    lid |= above < 0;
   }
+  if (m.rod_plate_window > 0 && (base || lid))
+    rod_plate_window_contacts(m, s, rod, w, base, lid, out);
 }
 
 // Tests every rod against the base and the lid, at every step: a rod's spheres are all within a

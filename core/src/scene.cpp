@@ -272,6 +272,16 @@ const std::vector<Key>& schema() {
        "1",
        "with late_impacts = time_of_impact: the resting contacts of a rod touching only the plates "
        "solved at this many sub-steps of each step (docs/physics.md)"},
+      {"/solver/rod_plate_window",
+       Kind::number,
+       0.0,
+       0,
+       1e-3,
+       false,
+       {},
+       "s",
+       "a plate that a rod sphere penetrates also takes the rod's spheres that would reach it "
+       "within this time, as touching now (docs/physics.md)"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;
@@ -524,6 +534,7 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
                    : late == "first_order" ? LateImpacts::first_order
                                            : LateImpacts::time_of_impact;
   m.rod_plate_substeps = scene.at("solver").at("rod_plate_substeps").get<int>();
+  m.rod_plate_window = num(scene, "/solver/rod_plate_window");
   if (m.rod_plate_substeps > 1 && m.late_impacts != LateImpacts::time_of_impact)
     fail(source, "/solver/rod_plate_substeps",
          "sub-steps need /solver/late_impacts = \"time_of_impact\"; allowed 1 otherwise");

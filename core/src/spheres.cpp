@@ -67,6 +67,7 @@ void update_spheres(const Model&, const State& state, Spheres& spheres) {
   spheres.bead_position = state.beads.position.data();
   spheres.bead_velocity = state.beads.velocity.data();
   spheres.rod_velocity = state.rods.velocity.data();
+  spheres.rod_angular_velocity = state.rods.angular_velocity.data();
   spheres.now = state.step;
 }
 

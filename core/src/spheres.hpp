@@ -67,6 +67,7 @@ struct Spheres {
   std::int64_t now = 0;                  // the current step
   double dt = 0, gravity = 0;            // s, mm/s^2
   const Vec3* rod_velocity = nullptr;
+  const Vec3* rod_angular_velocity = nullptr;
   double bead_radius = 0;
 
   std::size_t size() const { return count; }

@@ -69,6 +69,10 @@ struct Model {
   // With time_of_impact: the resting contacts of a rod touching only the plates are solved at
   // this many sub-steps of its step (core/src/rod_impacts.hpp); 1 = at the end of the step.
   int rod_plate_substeps = 1;
+  // s: a plate that one of a rod's spheres penetrates also takes, as touching now, the rod's
+  // spheres that would reach it within this time (core/src/contacts.cpp, rod_plate_contacts);
+  // 0 = only the penetrating spheres.
+  double rod_plate_window = 0;
   // The rods' budgets (core/src/neighbour_list.hpp, "Rods' budgets"; not scene keys): how far a
   // rod's velocity and spin may change (mm/s) and its contacts may move it (mm) before its pairs'
   // last tests are carried forward. They change the cost, never the trajectory; tests widen them

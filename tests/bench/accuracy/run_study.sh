@@ -13,8 +13,8 @@
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more late_long_eps0
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
-# kick_transitions late_long_e067 flock_solver tau tau_dt (default:
-# all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*,
+# kick_transitions late_long_e067 window_lone window_rods flock_solver tau tau_dt (default:
+# all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
@@ -296,6 +296,19 @@ for section in "${sections[@]}"; do
         run late_long_e067 flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 16 \
           --transient 0 --block 0.5 --set beads.area_fraction=0 --set noise.eps=0 \
           --set materials.rod_plate.e=0.067; done ;;
+    window_lone)  # (iv j): the lone rod without noise, 16 starts, 2 s, with the rod-plate
+      # window (solver.rod_plate_window) swept at 0.625 and 2.5 us (~4 CPU min)
+      for tau in 0 2.5e-7 5e-7 7.5e-7 1e-6 1.25e-6 1.5e-6 1.75e-6 2e-6 2.25e-6 2.5e-6 5e-6 2e-5; do
+        run window_lone rod --dt 6.25e-7 --seeds 1:16 --seconds 2 --transient 0.2 --set noise.eps=0 \
+          --set solver.rod_plate_window=$tau; done
+      for tau in 0 5e-7 1e-6 1.5e-6 2e-6 2.5e-6 5e-6; do
+        run window_lone rod --dt 2.5e-6 --seeds 1:16 --seconds 2 --transient 0.2 --set noise.eps=0 \
+          --set solver.rod_plate_window=$tau; done ;;
+    window_rods)  # (iv j): late_long's rods alone over 12 s (seed 1) with the rod-plate window
+      # at 0.625 and 2.5 us (~12 CPU min)
+      for tau in 0 1e-6 2e-6 5e-6; do for dt in 2.5e-6 6.25e-7; do
+        run window_rods flock --independent --dt $dt --seeds 1:1 --seconds 12 --transient 0 \
+          --block 1 --set beads.area_fraction=0 --set solver.rod_plate_window=$tau; done; done ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \
