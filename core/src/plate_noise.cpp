@@ -28,14 +28,18 @@ std::uint64_t apply_plate_noise(const Model& m, State& s, const std::vector<Cont
     max_speed[c.body_a] = std::max(max_speed[c.body_a], approach);
   }
   for (int rod : kicked) {
-    const double eta = random_sign(m.seed, std::uint64_t(rod), s.rods.plate_impacts[rod]++);
-    const double kick = m.noise_eps * max_speed[rod] * eta;
-    double& wz = s.rods.angular_velocity[rod].z();
-    wz = m.noise_mode == NoiseMode::set ? kick : wz + kick;
+    kick_rod(m, s, std::size_t(rod), max_speed[rod]);
     max_speed[rod] = 0;
     ++draws;
   }
   return draws;
+}
+
+void kick_rod(const Model& m, State& s, std::size_t rod, double approach) {
+  const double eta = random_sign(m.seed, std::uint64_t(rod), s.rods.plate_impacts[rod]++);
+  const double kick = m.noise_eps * approach * eta;
+  double& wz = s.rods.angular_velocity[rod].z();
+  wz = m.noise_mode == NoiseMode::set ? kick : wz + kick;
 }
 
 } // namespace rodbead

@@ -282,6 +282,34 @@ const std::vector<Key>& schema() {
        "s",
        "a plate that a rod sphere penetrates also takes the rod's spheres that would reach it "
        "within this time, as touching now (docs/physics.md)"},
+      {"/solver/rod_plate_contact",
+       Kind::text,
+       "impulse",
+       0,
+       0,
+       false,
+       {"impulse", "soft"},
+       "",
+       "rod-plate contacts as instantaneous impulses, or as a spring-dashpot of duration "
+       "/solver/rod_plate_contact_time with the rod-plate e and mu (docs/physics.md)"},
+      {"/solver/rod_plate_contact_time",
+       Kind::number,
+       2e-5,
+       1e-7,
+       1e-3,
+       false,
+       {},
+       "s",
+       "with rod_plate_contact = soft: how long a rod-plate contact lasts"},
+      {"/solver/rod_plate_contact_substeps",
+       Kind::integer,
+       50,
+       4,
+       10000,
+       false,
+       {},
+       "1",
+       "with rod_plate_contact = soft: sub-steps per contact time, at least"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;
@@ -535,6 +563,16 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
                                            : LateImpacts::time_of_impact;
   m.rod_plate_substeps = scene.at("solver").at("rod_plate_substeps").get<int>();
   m.rod_plate_window = num(scene, "/solver/rod_plate_window");
+  m.rod_plate_contact = scene.at("solver").at("rod_plate_contact") == "soft"
+                            ? RodPlateContact::soft
+                            : RodPlateContact::impulse;
+  m.rod_plate_contact_time = num(scene, "/solver/rod_plate_contact_time");
+  m.rod_plate_contact_substeps = scene.at("solver").at("rod_plate_contact_substeps").get<int>();
+  if (m.rod_plate_contact == RodPlateContact::soft &&
+      (m.late_impacts == LateImpacts::time_of_impact || m.rod_plate_window > 0))
+    fail(source, "/solver/rod_plate_contact",
+         "\"soft\" resolves rod-plate contacts in time itself; allowed with /solver/late_impacts "
+         "other than \"time_of_impact\" and /solver/rod_plate_window = 0 only");
   if (m.rod_plate_substeps > 1 && m.late_impacts != LateImpacts::time_of_impact)
     fail(source, "/solver/rod_plate_substeps",
          "sub-steps need /solver/late_impacts = \"time_of_impact\"; allowed 1 otherwise");

@@ -17,6 +17,7 @@
 //   9. reschedule       the schedules of the bodies that took part in a contact take the change
 // A stage that the scene does not need costs nothing: no beads, no bead loops; no lid, no lid
 // pass; eps = 0, no random numbers; no lateral wall, no wall pass.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -29,6 +30,7 @@
 #include "plate_noise.hpp"
 #include "rod_impacts.hpp"
 #include "rodbead/simulator.hpp"
+#include "soft_plate_contacts.hpp"
 #include "spheres.hpp"
 
 namespace rodbead {
@@ -46,6 +48,7 @@ struct Workspace {
   ProjectionWorkspace projection;
   NoiseScratch noise;
   RodImpactScratch rod_impacts;
+  SoftPlateScratch soft_plates;
   // The bodies of this step's contacts, once each, with their poses before the projection (and
   // a bead's velocity before the solve).
   struct TouchedBody {
@@ -104,24 +107,31 @@ void detect(const Model& m, State& s, Workspace& ws, double base_z, double lid_z
   s.work.schedule_misses += counts.schedule_misses;
 }
 
-// The bodies of this step's general contacts, with their poses before any impulse or
-// projection, added to ws.touched; their beads are brought forward to now.
-void collect_touched(const Model& m, State& s, Workspace& ws) {
-  auto add = [&](int body) {
-    if (body < 0 || ws.is_touched[body])
-      return;
-    ws.is_touched[body] = 1;
-    const bool rod = std::size_t(body) < m.rod_count;
-    if (!rod) {
-      bring_bead_forward(ws.spheres, s, std::size_t(body) - m.rod_count);
-    }
-    ws.touched.push_back({body, body_position(m, s, body),
-                          rod ? s.rods.axis[body] : Vec3(Vec3::Zero()), body_velocity(m, s, body)});
-  };
-  for (const Contact& c : ws.contacts) {
-    add(c.body_a);
-    add(c.body_b);
+// Adds a body to ws.touched, once, with its pose before any impulse or projection; a bead is
+// brought forward to now.
+void touch(const Model& m, State& s, Workspace& ws, int body) {
+  if (body < 0 || ws.is_touched[body])
+    return;
+  ws.is_touched[body] = 1;
+  const bool rod = std::size_t(body) < m.rod_count;
+  if (!rod) {
+    bring_bead_forward(ws.spheres, s, std::size_t(body) - m.rod_count);
   }
+  ws.touched.push_back({body, body_position(m, s, body),
+                        rod ? s.rods.axis[body] : Vec3(Vec3::Zero()), body_velocity(m, s, body)});
+}
+
+// The bodies of this step's general contacts, and with soft rod-plate contact the rods whose
+// contact goes on from the last step, added to ws.touched.
+void collect_touched(const Model& m, State& s, Workspace& ws) {
+  for (const Contact& c : ws.contacts) {
+    touch(m, s, ws, c.body_a);
+    touch(m, s, ws, c.body_b);
+  }
+  if (m.rod_plate_contact == RodPlateContact::soft)
+    for (std::size_t r = 0; r < m.rod_count; ++r)
+      if (ws.soft_plates.overlapping[r])
+        touch(m, s, ws, int(r));
 }
 
 // Stage 9: the touched bodies' velocities and poses changed: their pairs' last tests are carried
@@ -198,6 +208,9 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
   collect_touched(m, s, ws);
   {
     StageTimer t(times.solve, timed);
+    if (m.rod_plate_contact == RodPlateContact::soft && m.rod_count)
+      overlap = std::max(overlap, solve_soft_plate_contacts(m, s, ws.contacts, ws.contact_order,
+                                                            ws.contact_scratch, ws.soft_plates));
     if (m.late_impacts == LateImpacts::time_of_impact && m.rod_count)
       solve_rod_impacts_in_time(m, s, ws.contacts, ws.contact_order, ws.contact_scratch, ws.solver,
                                 ws.noise, ws.projection, ws.rod_impacts, report);
@@ -218,6 +231,8 @@ void resolve(const Model& m, State& s, Workspace& ws, double base_z, double lid_
     overlap = std::max(overlap, project_overlaps(m, s, ws.contacts, ws.contact_order, base_z, lid_z,
                                                  m.position_sweeps, ws.projection));
   }
+  if (m.rod_plate_contact == RodPlateContact::soft && m.rod_count)
+    finish_soft_plate_contacts(m, s, ws.soft_plates);
   Diagnostics& d = s.diagnostics;
   d.max_overlap_over_diameter = std::max(d.max_overlap_over_diameter, overlap);
   d.unresolved_contacts += report.unresolved;
@@ -244,6 +259,7 @@ Simulator::~Simulator() = default;
 State& Simulator::mutable_state() {
   synchronise();
   ws_->neighbours.stale = true;
+  ws_->soft_plates.stale = true;
   view_step_ = -1;
   return state_;
 }
@@ -285,6 +301,14 @@ void Simulator::step() {
   State& s = state_;
   Workspace& ws = *ws_;
   const double timed = s.step % StageTimes::kSampleEvery ? 0.0 : double(StageTimes::kSampleEvery);
+  // Soft rod-plate contact: which rods start the step overlapping a plate (from the state when
+  // it is new; otherwise kept from the last step's solve).
+  const bool soft = m.rod_plate_contact == RodPlateContact::soft && m.rod_count;
+  bool soft_going_on = false;
+  if (soft) {
+    const std::vector<char>& overlapping = rods_overlapping_plates(m, s, ws.soft_plates);
+    soft_going_on = std::find(overlapping.begin(), overlapping.end(), 1) != overlapping.end();
+  }
   {
     StageTimer t(times_.free_flight, timed);
     fly(m, s, ws);
@@ -306,7 +330,7 @@ void Simulator::step() {
     StageTimer t(times_.narrow_phase, timed);
     detect(m, s, ws, base_z, lid_z);
   }
-  if (!ws.contacts.empty() || !ws.lone_plate.empty() || !ws.resting.empty())
+  if (!ws.contacts.empty() || !ws.lone_plate.empty() || !ws.resting.empty() || soft_going_on)
     resolve(m, s, ws, base_z, lid_z, times_, timed);
   ++s.diagnostics.steps;
 }

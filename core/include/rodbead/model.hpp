@@ -23,6 +23,8 @@ enum class NoiseMode { set, add };
 enum class InitialCondition { random, aligned };
 // How a plate impact found at the end of its step is solved (solver.late_impacts, docs/physics.md).
 enum class LateImpacts { end_of_step, first_order, time_of_impact };
+// How rod spheres meet the plates (solver.rod_plate_contact, core/src/soft_plate_contacts.hpp).
+enum class RodPlateContact { impulse, soft };
 
 struct Model {
   // Box: periodic in x and y with side box_length when there is no lateral boundary.
@@ -73,6 +75,11 @@ struct Model {
   // spheres that would reach it within this time (core/src/contacts.cpp, rod_plate_contacts);
   // 0 = only the penetrating spheres.
   double rod_plate_window = 0;
+  // Rod-plate contacts as instantaneous impulses (the default) or as a spring-dashpot of
+  // duration rod_plate_contact_time (s), resolved in sub-steps (core/src/soft_plate_contacts.hpp).
+  RodPlateContact rod_plate_contact = RodPlateContact::impulse;
+  double rod_plate_contact_time = 2e-5;
+  int rod_plate_contact_substeps = 50; // sub-steps per contact time, at least
   // The rods' budgets (core/src/neighbour_list.hpp, "Rods' budgets"; not scene keys): how far a
   // rod's velocity and spin may change (mm/s) and its contacts may move it (mm) before its pairs'
   // last tests are carried forward. They change the cost, never the trajectory; tests widen them

@@ -54,6 +54,10 @@ struct WorkCounters {
   // solver.late_impacts = "time_of_impact" (rod_impacts.hpp): rod-plate impacts solved at their
   // own time, and rods whose search stopped at the cap of impacts per step.
   std::uint64_t rod_impacts_in_time = 0, rod_impact_caps = 0;
+  // solver.rod_plate_contact = "soft" (soft_plate_contacts.hpp): rod steps redone with the soft
+  // contact, and rods in soft contact whose plate contacts went to the impulse solver instead
+  // (they touched something else too).
+  std::uint64_t soft_plate_rods = 0, soft_plate_fallbacks = 0;
   // Rods touched by a contact, and those of them whose pairs were carried forward (the others
   // were within their budget: neighbour_list.hpp, "Rods' budgets").
   std::uint64_t rod_touches = 0, rod_pair_carries = 0;

@@ -1,0 +1,46 @@
+#pragma once
+// A rod's spheres against the plates while the rod flies: the gap and its rate at a pose and a
+// time, and the rod's motion read from and written to the State. Shared by the stages that redo
+// a rod's step from its start (rod_impacts.hpp, soft_plate_contacts.hpp).
+#include "free_flight.hpp"
+#include "rodbead/model.hpp"
+#include "rodbead/state.hpp"
+
+namespace rodbead {
+
+// Sphere k of a rod against the base (side 1) or the lid (side -1).
+struct SpherePlate {
+  int k;
+  double side;
+};
+
+inline double sphere_height(const Model& m, const RodMotion& rod, int k) {
+  return rod.position.z() + m.rod.offset[std::size_t(k)] * rod.axis.z();
+}
+
+// Surface gap (mm) of the sphere to its plate at time t, negative when overlapping.
+inline double plate_gap(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
+  const double z = sphere_height(m, rod, p.k), r = m.rod.radius[std::size_t(p.k)];
+  const double base = m.base_height(t);
+  return p.side > 0 ? z - r - base : base + m.gap - z - r;
+}
+
+// The gap's rate (mm/s): the contact point's normal velocity relative to the plate.
+inline double plate_gap_rate(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
+  const Vec3 lever = m.rod.offset[std::size_t(p.k)] * rod.axis;
+  const double u = rod.velocity.z() + rod.angular_velocity.cross(lever).z();
+  return p.side * (u - m.base_velocity(t));
+}
+
+inline RodMotion rod_motion(const State& s, std::size_t r) {
+  return {s.rods.position[r], s.rods.velocity[r], s.rods.axis[r], s.rods.angular_velocity[r]};
+}
+
+inline void set_rod_motion(State& s, std::size_t r, const RodMotion& rod) {
+  s.rods.position[r] = rod.position;
+  s.rods.velocity[r] = rod.velocity;
+  s.rods.axis[r] = rod.axis;
+  s.rods.angular_velocity[r] = rod.angular_velocity;
+}
+
+} // namespace rodbead

@@ -1,0 +1,226 @@
+// Soft rod-plate contact; the law and the reasons are in soft_plate_contacts.hpp.
+#include "soft_plate_contacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bodies.hpp"
+#include "plate_noise.hpp"
+#include "rod_plate_motion.hpp"
+
+namespace rodbead {
+namespace {
+
+// Per rod this step: bits for a plate contact and for anything else (another body, a side wall, a
+// deep overlap); a rod with only the first is solved soft.
+constexpr std::uint8_t kPlatesOnly = 1, kOther = 2;
+constexpr int kPredictorPasses = 3;
+
+// The spring constant and damping ratio of the law (soft_plate_contacts.hpp).
+struct SoftLaw {
+  double stiffness, zeta; // mg/s^2, 1
+};
+
+SoftLaw soft_law(const Model& m) {
+  const double T = m.rod_plate_contact_time, e = m.rod_plate.e;
+  const double pi2 = M_PI * M_PI;
+  const double log_e = e > 0 ? std::log(e) : 0.0;
+  const double stiffness = m.rod.mass * (pi2 + log_e * log_e) / (T * T);
+  return {stiffness, e > 0 ? -log_e / std::sqrt(pi2 + log_e * log_e) : 1.0};
+}
+
+// Whether any sphere of the rod overlaps a plate at time t.
+bool overlaps(const Model& m, const RodMotion& rod, double t) {
+  for (int k = 0; k < int(m.rod.radius.size()); ++k)
+    if (plate_gap(m, rod, t, {k, 1.0}) < 0 || (m.lid && plate_gap(m, rod, t, {k, -1.0}) < 0))
+      return true;
+  return false;
+}
+
+// The rod's contact force and torque about its centre at time t, for its pose and velocities in
+// `rod`; per plate (base, lid), whether a sphere touches it and the approach rate of the first
+// that does; the deepest overlap over its sphere's diameter.
+struct PlateForces {
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  bool touching[2] = {false, false};
+  double onset_speed[2] = {0, 0};
+  double deepest = 0;
+};
+
+PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia,
+                         double t, double h, const SoftLaw& law) {
+  const double plate_v = m.base_velocity(t);
+  PlateForces out;
+  // Sticking: each touching sphere's friction stops at most its share of its slip in one
+  // sub-step, so that together they never reverse it.
+  int touching = 0;
+  for (int k = 0; k < int(m.rod.radius.size()); ++k)
+    touching +=
+        plate_gap(m, rod, t, {k, 1.0}) < 0 || (m.lid && plate_gap(m, rod, t, {k, -1.0}) < 0);
+  const double stop_time = h * std::max(touching, 1);
+  for (int k = 0; k < int(m.rod.radius.size()); ++k)
+    for (const int plate : {0, 1}) {
+      if (plate == 1 && !m.lid)
+        continue;
+      const SpherePlate p{k, plate == 0 ? 1.0 : -1.0};
+      const double gap = plate_gap(m, rod, t, p);
+      if (!(gap < 0))
+        continue;
+      const double radius = m.rod.radius[std::size_t(k)];
+      const Vec3 n(0, 0, p.side);
+      const Vec3 lever = m.rod.offset[std::size_t(k)] * rod.axis - radius * n;
+      const Vec3 point_v = rod.velocity + rod.angular_velocity.cross(lever);
+      const double approach = -p.side * (point_v.z() - plate_v); // delta'
+      const Vec3 arm = lever.cross(n);
+      const double mass = 1 / (1 / m.rod.mass + arm.dot(inverse_inertia * arm)); // m_k
+      const double normal =
+          law.stiffness * -gap + 2 * law.zeta * std::sqrt(law.stiffness * mass) * approach;
+      const Vec3 slip(point_v.x(), point_v.y(), 0);
+      const double slip_speed = slip.norm();
+      Vec3 f = normal * n;
+      if (slip_speed > 0) {
+        const Vec3 along = slip / slip_speed, slip_arm = lever.cross(along);
+        const double slip_mass = 1 / (1 / m.rod.mass + slip_arm.dot(inverse_inertia * slip_arm));
+        f -= std::min(m.rod_plate.mu * std::max(normal, 0.0), slip_mass * slip_speed / stop_time) *
+             along;
+      }
+      out.force += f;
+      out.torque += lever.cross(f);
+      out.deepest = std::max(out.deepest, -gap / (2 * radius));
+      if (!out.touching[plate])
+        out.onset_speed[plate] = approach;
+      out.touching[plate] = true;
+    }
+  return out;
+}
+
+// A kick of the rod by its contact forces at time t over `h`. The forces depend on the velocities,
+// which the leapfrog knows half a sub-step early: they are taken at the velocities predicted for
+// t (`predict`: the time since the velocities' own, h / 2 within the step, 0 at its start), by
+// kPredictorPasses fixed-point passes, each closer by the factor c_k h / (2 m_k) ~ 0.04, so that
+// the damping does not lag (with the lag a lone contact's restitution was 1 % off at 50 sub-steps
+// per contact time; with one pass a rod resting on a still plate kept a leapfrog velocity of
+// 4e-5 mm/s and friction made it creep at 1e-4 mm/s). `touching` holds, per plate (base, lid),
+// whether a sphere of the rod touched it at the previous kick; a plate newly touched gives the rod
+// its noise kick. Returns the deepest overlap over its sphere's diameter.
+double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double h,
+            double h_sub, double predict, const SoftLaw& law, bool touching[2]) {
+  const Mat3 inverse_inertia = rod_inverse_inertia(m, rod.axis);
+  PlateForces f = plate_forces(m, rod, inverse_inertia, t, h_sub, law);
+  for (int pass = 0; pass < kPredictorPasses && predict > 0 && (f.touching[0] || f.touching[1]);
+       ++pass) {
+    RodMotion predicted = rod;
+    predicted.velocity += f.force * (predict / m.rod.mass);
+    predicted.angular_velocity += inverse_inertia * f.torque * predict;
+    f = plate_forces(m, predicted, inverse_inertia, t, h_sub, law);
+  }
+  rod.velocity += f.force * (h / m.rod.mass);
+  rod.angular_velocity += inverse_inertia * f.torque * h;
+  for (const int plate : {0, 1}) {
+    if (f.touching[plate] && !touching[plate] && m.noise_eps != 0 &&
+        f.onset_speed[plate] > m.restitution_threshold) {
+      set_rod_motion(s, r, rod);
+      kick_rod(m, s, r, f.onset_speed[plate]);
+      rod.angular_velocity = s.rods.angular_velocity[r];
+      ++s.work.noise_draws;
+    }
+    touching[plate] = f.touching[plate];
+  }
+  return f.deepest;
+}
+
+// Redoes rod r's step from its start (soft_plate_contacts.hpp); returns the deepest overlap over
+// a diameter at the sub-steps' force evaluations.
+double redo_step(const Model& m, State& s, std::size_t r, const SoftLaw& law) {
+  const double t_end = s.time, t_start = double(s.step - 1) * m.dt;
+  const int substeps =
+      int(std::ceil(m.dt * m.rod_plate_contact_substeps / m.rod_plate_contact_time - 1e-9));
+  const double h = m.dt / substeps;
+  RodMotion rod = fly_rod(m, rod_motion(s, r), t_start - t_end);
+  bool touching[2] = {overlaps(m, rod, t_start), false}; // a contact going on: no new kick
+  touching[1] = touching[0];
+  double deepest = kick(m, s, r, rod, t_start, 0.5 * h, h, 0, law, touching);
+  for (int j = 1; j <= substeps; ++j) {
+    rod = fly_rod(m, rod, h);
+    const double t = j == substeps ? t_end : t_start + h * j;
+    deepest = std::max(
+        deepest, kick(m, s, r, rod, t, j == substeps ? 0.5 * h : h, h, 0.5 * h, law, touching));
+  }
+  set_rod_motion(s, r, rod);
+  return deepest;
+}
+
+} // namespace
+
+const std::vector<char>& rods_overlapping_plates(const Model& m, const State& s,
+                                                 SoftPlateScratch& scratch) {
+  if (scratch.stale) {
+    scratch.overlapping.assign(m.rod_count, 0);
+    for (std::size_t r = 0; r < m.rod_count; ++r)
+      scratch.overlapping[r] = overlaps(m, rod_motion(s, r), s.time);
+    scratch.stale = false;
+  }
+  return scratch.overlapping;
+}
+
+double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>& contacts,
+                                 ContactOrder& order, ContactScratch& contact_scratch,
+                                 SoftPlateScratch& scratch) {
+  std::vector<std::uint8_t>& mark = scratch.mark;
+  std::vector<int>& marked = scratch.marked;
+  mark.resize(m.rod_count, 0);
+  marked.clear();
+  auto set = [&](int body, std::uint8_t value) {
+    if (body < 0 || !is_rod(m, body))
+      return;
+    if (mark[std::size_t(body)] == 0)
+      marked.push_back(body);
+    mark[std::size_t(body)] |= value;
+  };
+  const double deep = kDeepOverlapSpeed * m.rod_plate_contact_time / M_PI;
+  for (const Contact& c : contacts) {
+    const bool plate = c.kind == ContactKind::base || c.kind == ContactKind::lid;
+    set(c.body_a, plate ? (c.gap > -deep ? kPlatesOnly : kPlatesOnly | kOther) : kOther);
+    if (!plate)
+      set(c.body_b, kOther);
+  }
+  const std::vector<char>& overlapping = scratch.overlapping;
+  for (std::size_t r = 0; r < m.rod_count; ++r)
+    if (overlapping[r] && mark[r] == 0) {
+      mark[r] = kPlatesOnly;
+      marked.push_back(int(r));
+    }
+  const SoftLaw law = soft_law(m);
+  double deepest = 0;
+  bool any = false;
+  for (const int r : marked) {
+    if (mark[std::size_t(r)] != kPlatesOnly) {
+      // The impulse solver and the projection take its contacts.
+      s.work.soft_plate_fallbacks +=
+          (mark[std::size_t(r)] & kPlatesOnly) || overlapping[std::size_t(r)];
+      continue;
+    }
+    deepest = std::max(deepest, redo_step(m, s, std::size_t(r), law));
+    ++s.work.soft_plate_rods;
+    any = true;
+  }
+  if (any) {
+    scratch.kept.clear();
+    for (const Contact& c : contacts)
+      if (!is_rod(m, c.body_a) || mark[std::size_t(c.body_a)] != kPlatesOnly)
+        scratch.kept.push_back(c);
+    contacts.swap(scratch.kept);
+    order_contacts(m, contacts, order, contact_scratch);
+  }
+  return deepest;
+}
+
+void finish_soft_plate_contacts(const Model& m, const State& s, SoftPlateScratch& scratch) {
+  for (const int r : scratch.marked) {
+    scratch.overlapping[std::size_t(r)] = overlaps(m, rod_motion(s, std::size_t(r)), s.time);
+    scratch.mark[std::size_t(r)] = 0;
+  }
+  scratch.marked.clear();
+}
+
+} // namespace rodbead
