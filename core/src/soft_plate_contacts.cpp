@@ -29,68 +29,85 @@ SoftLaw soft_law(const Model& m) {
   return {stiffness, e > 0 ? -log_e / std::sqrt(pi2 + log_e * log_e) : 1.0};
 }
 
+// The gaps (mm) of the rod's sphere k to the base and to the lid (infinite without one) at a
+// pose, the plates at base_z.
+struct SphereGaps {
+  double below, above;
+};
+SphereGaps sphere_gaps(const Model& m, const RodMotion& rod, double base_z, std::size_t k) {
+  const double z = rod.position.z() + m.rod.offset[k] * rod.axis.z(), r = m.rod.radius[k];
+  return {z - r - base_z, m.lid ? base_z + m.gap - z - r : INFINITY};
+}
+
 // Whether any sphere of the rod overlaps a plate at time t.
 bool overlaps(const Model& m, const RodMotion& rod, double t) {
-  for (int k = 0; k < int(m.rod.radius.size()); ++k)
-    if (plate_gap(m, rod, t, {k, 1.0}) < 0 || (m.lid && plate_gap(m, rod, t, {k, -1.0}) < 0))
+  const double base_z = m.base_height(t);
+  for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
+    const SphereGaps g = sphere_gaps(m, rod, base_z, k);
+    if (g.below < 0 || g.above < 0)
       return true;
+  }
   return false;
 }
 
-// The rod's contact force and torque about its centre at time t, for its pose and velocities in
-// `rod`; per plate (base, lid), whether a sphere touches it and the approach rate of the first
-// that does; the deepest overlap over its sphere's diameter.
+using PlateTouch = SoftPlateScratch::Touch;
+
+// The rod's spheres pressed into a plate at time t.
+void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, double t,
+            std::vector<PlateTouch>& out) {
+  const double base_z = m.base_height(t);
+  out.clear();
+  for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
+    const SphereGaps g = sphere_gaps(m, rod, base_z, k);
+    for (const int plate : {0, 1}) {
+      const double gap = plate == 0 ? g.below : g.above;
+      if (!(gap < 0))
+        continue;
+      const double side = plate == 0 ? 1.0 : -1.0, radius = m.rod.radius[k];
+      const Vec3 lever = m.rod.offset[k] * rod.axis - Vec3(0, 0, side * radius);
+      const Vec3 arm = lever.cross(Vec3(0, 0, side));
+      out.push_back({plate, side, -gap, lever,
+                     1 / (1 / m.rod.mass + arm.dot(inverse_inertia * arm)), 2 * radius});
+    }
+  }
+}
+
+// The touches' force and torque about the centre at the rod's velocities in `rod`, the plates
+// moving at plate_v; per plate, whether a sphere touches it and the approach rate of the first
+// that does.
 struct PlateForces {
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
   bool touching[2] = {false, false};
   double onset_speed[2] = {0, 0};
-  double deepest = 0;
 };
 
 PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia,
-                         double t, double h, const SoftLaw& law) {
-  const double plate_v = m.base_velocity(t);
+                         const std::vector<PlateTouch>& touches, double plate_v, double h,
+                         const SoftLaw& law) {
   PlateForces out;
   // Sticking: each touching sphere's friction stops at most its share of its slip in one
   // sub-step, so that together they never reverse it.
-  int touching = 0;
-  for (int k = 0; k < int(m.rod.radius.size()); ++k)
-    touching +=
-        plate_gap(m, rod, t, {k, 1.0}) < 0 || (m.lid && plate_gap(m, rod, t, {k, -1.0}) < 0);
-  const double stop_time = h * std::max(touching, 1);
-  for (int k = 0; k < int(m.rod.radius.size()); ++k)
-    for (const int plate : {0, 1}) {
-      if (plate == 1 && !m.lid)
-        continue;
-      const SpherePlate p{k, plate == 0 ? 1.0 : -1.0};
-      const double gap = plate_gap(m, rod, t, p);
-      if (!(gap < 0))
-        continue;
-      const double radius = m.rod.radius[std::size_t(k)];
-      const Vec3 n(0, 0, p.side);
-      const Vec3 lever = m.rod.offset[std::size_t(k)] * rod.axis - radius * n;
-      const Vec3 point_v = rod.velocity + rod.angular_velocity.cross(lever);
-      const double approach = -p.side * (point_v.z() - plate_v); // delta'
-      const Vec3 arm = lever.cross(n);
-      const double mass = 1 / (1 / m.rod.mass + arm.dot(inverse_inertia * arm)); // m_k
-      const double normal =
-          law.stiffness * -gap + 2 * law.zeta * std::sqrt(law.stiffness * mass) * approach;
-      const Vec3 slip(point_v.x(), point_v.y(), 0);
-      const double slip_speed = slip.norm();
-      Vec3 f = normal * n;
-      if (slip_speed > 0) {
-        const Vec3 along = slip / slip_speed, slip_arm = lever.cross(along);
-        const double slip_mass = 1 / (1 / m.rod.mass + slip_arm.dot(inverse_inertia * slip_arm));
-        f -= std::min(m.rod_plate.mu * std::max(normal, 0.0), slip_mass * slip_speed / stop_time) *
-             along;
-      }
-      out.force += f;
-      out.torque += lever.cross(f);
-      out.deepest = std::max(out.deepest, -gap / (2 * radius));
-      if (!out.touching[plate])
-        out.onset_speed[plate] = approach;
-      out.touching[plate] = true;
+  const double stop_time = h * double(std::max<std::size_t>(touches.size(), 1));
+  for (const PlateTouch& c : touches) {
+    const Vec3 point_v = rod.velocity + rod.angular_velocity.cross(c.lever);
+    const double approach = -c.side * (point_v.z() - plate_v); // delta'
+    const double normal =
+        law.stiffness * c.overlap + 2 * law.zeta * std::sqrt(law.stiffness * c.mass) * approach;
+    Vec3 f(0, 0, c.side * normal);
+    const Vec3 slip(point_v.x(), point_v.y(), 0);
+    const double slip_speed = slip.norm();
+    if (slip_speed > 0) {
+      const Vec3 along = slip / slip_speed, slip_arm = c.lever.cross(along);
+      const double slip_mass = 1 / (1 / m.rod.mass + slip_arm.dot(inverse_inertia * slip_arm));
+      f -= std::min(m.rod_plate.mu * std::max(normal, 0.0), slip_mass * slip_speed / stop_time) *
+           along;
     }
+    out.force += f;
+    out.torque += c.lever.cross(f);
+    if (!out.touching[c.plate])
+      out.onset_speed[c.plate] = approach;
+    out.touching[c.plate] = true;
+  }
   return out;
 }
 
@@ -101,18 +118,24 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inver
 // the damping does not lag (with the lag a lone contact's restitution was 1 % off at 50 sub-steps
 // per contact time; with one pass a rod resting on a still plate kept a leapfrog velocity of
 // 4e-5 mm/s and friction made it creep at 1e-4 mm/s). `touching` holds, per plate (base, lid),
-// whether a sphere of the rod touched it at the previous kick; a plate newly touched gives the rod
-// its noise kick. Returns the deepest overlap over its sphere's diameter.
+// whether a sphere of the rod touched it at the previous kick; a plate newly touched gives the
+// rod its noise kick. Returns the deepest overlap over its sphere's diameter.
 double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double h,
-            double h_sub, double predict, const SoftLaw& law, bool touching[2]) {
+            double h_sub, double predict, const SoftLaw& law, bool touching[2],
+            std::vector<PlateTouch>& touches) {
   const Mat3 inverse_inertia = rod_inverse_inertia(m, rod.axis);
-  PlateForces f = plate_forces(m, rod, inverse_inertia, t, h_sub, law);
-  for (int pass = 0; pass < kPredictorPasses && predict > 0 && (f.touching[0] || f.touching[1]);
-       ++pass) {
+  gather(m, rod, inverse_inertia, t, touches);
+  if (touches.empty()) {
+    touching[0] = touching[1] = false;
+    return 0;
+  }
+  const double plate_v = m.base_velocity(t);
+  PlateForces f = plate_forces(m, rod, inverse_inertia, touches, plate_v, h_sub, law);
+  for (int pass = 0; pass < kPredictorPasses && predict > 0; ++pass) {
     RodMotion predicted = rod;
     predicted.velocity += f.force * (predict / m.rod.mass);
     predicted.angular_velocity += inverse_inertia * f.torque * predict;
-    f = plate_forces(m, predicted, inverse_inertia, t, h_sub, law);
+    f = plate_forces(m, predicted, inverse_inertia, touches, plate_v, h_sub, law);
   }
   rod.velocity += f.force * (h / m.rod.mass);
   rod.angular_velocity += inverse_inertia * f.torque * h;
@@ -126,12 +149,16 @@ double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, d
     }
     touching[plate] = f.touching[plate];
   }
-  return f.deepest;
+  double deepest = 0;
+  for (const PlateTouch& c : touches)
+    deepest = std::max(deepest, c.overlap / c.diameter);
+  return deepest;
 }
 
 // Redoes rod r's step from its start (soft_plate_contacts.hpp); returns the deepest overlap over
 // a diameter at the sub-steps' force evaluations.
-double redo_step(const Model& m, State& s, std::size_t r, const SoftLaw& law) {
+double redo_step(const Model& m, State& s, std::size_t r, const SoftLaw& law,
+                 std::vector<PlateTouch>& touches) {
   const double t_end = s.time, t_start = double(s.step - 1) * m.dt;
   const int substeps =
       int(std::ceil(m.dt * m.rod_plate_contact_substeps / m.rod_plate_contact_time - 1e-9));
@@ -139,12 +166,12 @@ double redo_step(const Model& m, State& s, std::size_t r, const SoftLaw& law) {
   RodMotion rod = fly_rod(m, rod_motion(s, r), t_start - t_end);
   bool touching[2] = {overlaps(m, rod, t_start), false}; // a contact going on: no new kick
   touching[1] = touching[0];
-  double deepest = kick(m, s, r, rod, t_start, 0.5 * h, h, 0, law, touching);
+  double deepest = kick(m, s, r, rod, t_start, 0.5 * h, h, 0, law, touching, touches);
   for (int j = 1; j <= substeps; ++j) {
     rod = fly_rod(m, rod, h);
     const double t = j == substeps ? t_end : t_start + h * j;
-    deepest = std::max(
-        deepest, kick(m, s, r, rod, t, j == substeps ? 0.5 * h : h, h, 0.5 * h, law, touching));
+    deepest = std::max(deepest, kick(m, s, r, rod, t, j == substeps ? 0.5 * h : h, h, 0.5 * h, law,
+                                     touching, touches));
   }
   set_rod_motion(s, r, rod);
   return deepest;
@@ -200,7 +227,7 @@ double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>&
           (mark[std::size_t(r)] & kPlatesOnly) || overlapping[std::size_t(r)];
       continue;
     }
-    deepest = std::max(deepest, redo_step(m, s, std::size_t(r), law));
+    deepest = std::max(deepest, redo_step(m, s, std::size_t(r), law, scratch.touches));
     ++s.work.soft_plate_rods;
     any = true;
   }

@@ -50,6 +50,17 @@ struct SoftPlateScratch {
   std::vector<std::uint8_t> mark; // per rod this step (soft_plate_contacts.cpp)
   std::vector<int> marked;
   std::vector<Contact> kept;
+  // One sphere pressed into a plate at a sub-step's pose: what its force needs that the
+  // velocities do not change.
+  struct Touch {
+    int plate;       // 0 base, 1 lid
+    double side;     // the plate's normal into the rod, along z
+    double overlap;  // mm
+    Vec3 lever;      // from the centre of mass to the contact point (mm)
+    double mass;     // m_k (mg)
+    double diameter; // mm
+  };
+  std::vector<Touch> touches;
   bool stale = true; // `overlapping` to be measured from the state (start, or changed outside)
 };
 
