@@ -13,8 +13,10 @@
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more late_long_eps0
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
-# kick_transitions late_long_e067 window_lone window_rods flock_solver tau tau_dt (default:
+# kick_transitions late_long_e067 window_lone window_rods soft_lone soft_rods soft_kicks
+# soft_mixture flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
+# soft*,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
@@ -309,6 +311,36 @@ for section in "${sections[@]}"; do
       for tau in 0 1e-6 2e-6 5e-6; do for dt in 2.5e-6 6.25e-7; do
         run window_rods flock --independent --dt $dt --seeds 1:1 --seconds 12 --transient 0 \
           --block 1 --set beads.area_fraction=0 --set solver.rod_plate_window=$tau; done; done ;;
+    soft_lone)  # (iv j): the lone rod without noise, 16 starts, 2 s, with the soft rod-plate
+      # contact: contact time and sub-steps per contact time at 2.5 us, then the step (~6 CPU min)
+      soft=(--set noise.eps=0 --set solver.rod_plate_contact=soft)
+      for n in 50 200 800; do for T in 5e-6 1e-5 2e-5 5e-5; do
+        run soft_lone rod --dt 2.5e-6 --seeds 1:16 --seconds 2 --transient 0.2 "${soft[@]}" \
+          --set solver.rod_plate_contact_time=$T --set solver.rod_plate_contact_substeps=$n; done; done
+      for dt in 5e-6 1.25e-6 6.25e-7; do
+        run soft_lone rod --dt $dt --seeds 1:16 --seconds 2 --transient 0.2 "${soft[@]}" \
+          --set solver.rod_plate_contact_substeps=200; done ;;
+    soft_rods)  # (iv j): late_long's rods alone over 12 s with the soft rod-plate contact (20 us):
+      # seeds 1-2 at 2.5 us with 50 sub-steps per contact time, seed 1 with 200, at 0.625 us, and
+      # without noise (~35 CPU min)
+      sr() { run soft_rods flock --independent --seconds 12 --transient 0 --block 1 \
+        --set beads.area_fraction=0 --set solver.rod_plate_contact=soft "$@"; }
+      sr --dt 2.5e-6 --seeds 1:1
+      sr --dt 2.5e-6 --seeds 2:2
+      sr --dt 2.5e-6 --seeds 1:1 --set solver.rod_plate_contact_substeps=200
+      sr --dt 6.25e-7 --seeds 1:1
+      sr --dt 2.5e-6 --seeds 1:1 --set noise.eps=0 ;;
+    soft_kicks)  # (iv j): kick_transitions' protocol for the lone rod with the soft rod-plate
+      # contact (20 us, 200 sub-steps per contact time) at 2.5 us (~8 CPU min)
+      for kick in "tilt 20" "vz 20" "roll 50" "yaw 20" "side 20"; do
+        run soft_kicks kick --seeds 1:16 --kicks 30 --transient 0.3 --kick-shift 4e-4 \
+          --set noise.eps=0 --dt 2.5e-6 --kick-type ${kick% *} --kick ${kick#* } \
+          --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=200; done ;;
+    soft_mixture)  # (iv j): the flock's mixture (Phi_r = 0.11, Phi_b = 0.60, L = 14) over 8 s from
+      # a random start, seed 1, impulses and soft rod-plate contact, at 2.5 us (~6 CPU min)
+      for contact in impulse soft; do
+        run soft_mixture flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
+          --block 1 --set solver.rod_plate_contact=$contact; done ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \
