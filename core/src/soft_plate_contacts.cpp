@@ -54,7 +54,7 @@ using PlateTouch = SoftPlateScratch::Touch;
 
 // The rod's spheres pressed into a plate at time t.
 void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, double t,
-            std::vector<PlateTouch>& out) {
+            const SoftLaw& law, std::vector<PlateTouch>& out) {
   const double base_z = m.base_height(t);
   out.clear();
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
@@ -66,8 +66,9 @@ void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, d
       const double side = plate == 0 ? 1.0 : -1.0, radius = m.rod.radius[k];
       const Vec3 lever = m.rod.offset[k] * rod.axis - Vec3(0, 0, side * radius);
       const Vec3 arm = lever.cross(Vec3(0, 0, side));
-      out.push_back({plate, side, -gap, lever,
-                     1 / (1 / m.rod.mass + arm.dot(inverse_inertia * arm)), 2 * radius});
+      const double mass = 1 / (1 / m.rod.mass + arm.dot(inverse_inertia * arm));
+      out.push_back(
+          {plate, side, -gap, lever, 2 * law.zeta * std::sqrt(law.stiffness * mass), 2 * radius});
     }
   }
 }
@@ -91,8 +92,7 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inver
   for (const PlateTouch& c : touches) {
     const Vec3 point_v = rod.velocity + rod.angular_velocity.cross(c.lever);
     const double approach = -c.side * (point_v.z() - plate_v); // delta'
-    const double normal =
-        law.stiffness * c.overlap + 2 * law.zeta * std::sqrt(law.stiffness * c.mass) * approach;
+    const double normal = law.stiffness * c.overlap + c.damping * approach;
     Vec3 f(0, 0, c.side * normal);
     const Vec3 slip(point_v.x(), point_v.y(), 0);
     const double slip_speed = slip.norm();
@@ -124,7 +124,7 @@ double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, d
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {
   const Mat3 inverse_inertia = rod_inverse_inertia(m, rod.axis);
-  gather(m, rod, inverse_inertia, t, touches);
+  gather(m, rod, inverse_inertia, t, law, touches);
   if (touches.empty()) {
     touching[0] = touching[1] = false;
     return 0;

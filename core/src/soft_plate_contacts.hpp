@@ -57,7 +57,7 @@ struct SoftPlateScratch {
     double side;     // the plate's normal into the rod, along z
     double overlap;  // mm
     Vec3 lever;      // from the centre of mass to the contact point (mm)
-    double mass;     // m_k (mg)
+    double damping;  // c_k (mg/s)
     double diameter; // mm
   };
   std::vector<Touch> touches;

@@ -11,7 +11,9 @@
 //                       the lone plate contacts (contacts.hpp) solved and moved first, one
 //                       bead at a time; with solver.late_impacts = "time_of_impact" the steps
 //                       of rods touching only the plates are redone first, each with its own
-//                       solves, noise and projections (rod_impacts.hpp)
+//                       solves, noise and projections (rod_impacts.hpp); with
+//                       solver.rod_plate_contact = "soft" they are redone in sub-steps of a
+//                       spring-dashpot contact instead (soft_plate_contacts.hpp)
 //   7. noise            rotational kicks at rod-plate impacts (plate_noise.cpp)
 //   8. projection       residual overlap removed without touching velocities
 //   9. reschedule       the schedules of the bodies that took part in a contact take the change
