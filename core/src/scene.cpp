@@ -303,7 +303,7 @@ const std::vector<Key>& schema() {
        "with rod_plate_contact = soft: how long a rod-plate contact lasts"},
       {"/solver/rod_plate_contact_substeps",
        Kind::integer,
-       50,
+       200,
        4,
        10000,
        false,

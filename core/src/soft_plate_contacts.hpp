@@ -25,17 +25,18 @@
 // Which rods. At every step, each rod whose contacts are all with the plates, or that ended the
 // last step overlapping a plate (its contact goes on), has its step redone from its start: flown
 // back (free flight is exact), then leapfrog sub-steps (kick h/2, fly h, kick h, ..., kick h/2)
-// of at most T / n (solver.rod_plate_contact_substeps n = 50), forces from every overlapping
-// sphere at the velocities predicted for their time (kick in soft_plate_contacts.cpp). Its plate
-// contacts are then taken out of the step's contact list: neither the impulse solver nor the
-// overlap projection sees them (the overlap, ~1e-3 of a diameter, is the contact's own). A rod
-// that also touches a bead, a rod or a side wall has its plate contacts solved as impulses with
-// the rest of its island (counted in WorkCounters::soft_plate_fallbacks), and so does a rod
-// overlapping a plate deeper than an impact at kDeepOverlapSpeed would press it (about
-// kDeepOverlapSpeed T / pi: a placement, as in a start or a state changed from outside, not a
-// contact; its spring would fire the rod off at that speed), whose overlap is then projected away.
-// Noise: a rod's kick (plate_noise.hpp) comes when a sphere first touches a plate that no sphere
-// of the rod touched, with the approach rate then, if above the restitution threshold.
+// of at most T / n (solver.rod_plate_contact_substeps n = 200: the lone rod's speed within 2 % of n
+// = 800, where n = 50 is 8 % slow, docs/ACCURACY.md (iv j)), forces from every overlapping sphere
+// at the velocities predicted for their time (kick in soft_plate_contacts.cpp). Its plate contacts
+// are then taken out of the step's contact list: neither the impulse solver nor the overlap
+// projection sees them (the overlap, ~1e-3 of a diameter, is the contact's own). A rod that also
+// touches a bead, a rod or a side wall has its plate contacts solved as impulses with the rest of
+// its island (counted in WorkCounters::soft_plate_fallbacks), and so does a rod overlapping a plate
+// deeper than an impact at kDeepOverlapSpeed would press it (about kDeepOverlapSpeed T / pi: a
+// placement, as in a start or a state changed from outside, not a contact; its spring would fire
+// the rod off at that speed), whose overlap is then projected away. Noise: a rod's kick
+// (plate_noise.hpp) comes when a sphere first touches a plate that no sphere of the rod touched,
+// with the approach rate then, if above the restitution threshold.
 #include <cstdint>
 #include <vector>
 

@@ -83,8 +83,8 @@ TEST(SoftPlateContacts, NearlyFlatLandingIsContinuousInTheTilt) {
   // taken together (tests/core/test_contacts.cpp): no limit as the tilt goes to zero. With a
   // contact of 20 us the spin after the landing grows with the tilt from the flat landing's.
   // Measured (omega_y, rad/s, at tilt 0, 1e-6, 1e-5, 1e-4, 1e-3 rad): 800 sub-steps per contact
-  // time 0.217, 0.325, 1.173, 9.138, 13.325; 3200: 0.270, 0.383, 1.181, 9.153, 13.319; the
-  // default 50: 0.699, 0.985, 1.394, 8.863, 13.472 (its error, up to 0.6 rad/s, is in
+  // time 0.217, 0.325, 1.173, 9.138, 13.325; 3200: 0.270, 0.383, 1.181, 9.153, 13.319;
+  // 50: 0.699, 0.985, 1.394, 8.863, 13.472 (the error of n sub-steps per contact time is in
   // docs/ACCURACY.md (iv j)). Flat, the seven contacts act as one and are overdamped together
   // (each has the damping that makes it alone restitute e, so together they have sqrt(7) times a
   // lone contact's damping ratio): the rod lands nearly dead (0.8 mm/s back).
