@@ -14,7 +14,7 @@
 # late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more late_long_eps0
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
 # kick_transitions late_long_e067 window_lone window_rods soft_lone soft_rods soft_kicks
-# soft_mixture flock_solver tau tau_dt (default:
+# soft_mixture soft_long flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
 # which are run by name).
@@ -323,13 +323,15 @@ for section in "${sections[@]}"; do
     soft_rods)  # (iv j): late_long's rods alone over 12 s with the soft rod-plate contact (20 us):
       # seeds 1-2 at 2.5 us with 50 sub-steps per contact time, seed 1 with 200, at 0.625 us, and
       # without noise (~35 CPU min)
+      # (50 sub-steps per contact time was the default when these ran, 2026-12-24 02:53-03:11 UTC)
       sr() { run soft_rods flock --independent --seconds 12 --transient 0 --block 1 \
         --set beads.area_fraction=0 --set solver.rod_plate_contact=soft "$@"; }
-      sr --dt 2.5e-6 --seeds 1:1
-      sr --dt 2.5e-6 --seeds 2:2
+      n50=(--set solver.rod_plate_contact_substeps=50)
+      sr --dt 2.5e-6 --seeds 1:1 "${n50[@]}"
+      sr --dt 2.5e-6 --seeds 2:2 "${n50[@]}"
       sr --dt 2.5e-6 --seeds 1:1 --set solver.rod_plate_contact_substeps=200
-      sr --dt 6.25e-7 --seeds 1:1
-      sr --dt 2.5e-6 --seeds 1:1 --set noise.eps=0 ;;
+      sr --dt 6.25e-7 --seeds 1:1 "${n50[@]}"
+      sr --dt 2.5e-6 --seeds 1:1 --set noise.eps=0 "${n50[@]}" ;;
     soft_kicks)  # (iv j): kick_transitions' protocol for the lone rod with the soft rod-plate
       # contact (20 us, 200 sub-steps per contact time) at 2.5 us (~8 CPU min)
       for kick in "tilt 20" "vz 20" "roll 50" "yaw 20" "side 20"; do
@@ -337,10 +339,18 @@ for section in "${sections[@]}"; do
           --set noise.eps=0 --dt 2.5e-6 --kick-type ${kick% *} --kick ${kick#* } \
           --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=200; done ;;
     soft_mixture)  # (iv j): the flock's mixture (Phi_r = 0.11, Phi_b = 0.60, L = 14) over 8 s from
-      # a random start, seed 1, impulses and soft rod-plate contact, at 2.5 us (~6 CPU min)
+      # a random start, seed 1, impulses and soft rod-plate contact (50 sub-steps per contact time),
+      # at 2.5 us (~6 CPU min)
       for contact in impulse soft; do
         run soft_mixture flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
-          --block 1 --set solver.rod_plate_contact=$contact; done ;;
+          --block 1 --set solver.rod_plate_contact=$contact \
+          --set solver.rod_plate_contact_substeps=50; done ;;
+    soft_long)  # (iv j): at the default 200 sub-steps per contact time, late_long's rods alone over
+      # 32 s (seed 1) and the mixture over 8 s (seed 1), 2.5 us (~22 CPU min)
+      run soft_long flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
+        --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft
+      run soft_long flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
+        --block 1 --set solver.rod_plate_contact=soft ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \
