@@ -14,7 +14,7 @@ namespace {
 // Per rod this step: bits for a plate contact and for anything else (another body, a side wall, a
 // deep overlap); a rod with only the first is solved soft.
 constexpr std::uint8_t kPlatesOnly = 1, kOther = 2;
-constexpr int kPredictorPasses = 3;
+constexpr int kPredictorPasses = 1;
 
 // The spring constant and damping ratio of the law (soft_plate_contacts.hpp).
 struct SoftLaw {
@@ -114,12 +114,13 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inver
 // A kick of the rod by its contact forces at time t over `h`. The forces depend on the velocities,
 // which the leapfrog knows half a sub-step early: they are taken at the velocities predicted for
 // t (`predict`: the time since the velocities' own, h / 2 within the step, 0 at its start), by
-// kPredictorPasses fixed-point passes, each closer by the factor c_k h / (2 m_k) ~ 0.04, so that
-// the damping does not lag (with the lag a lone contact's restitution was 1 % off at 50 sub-steps
-// per contact time; with one pass a rod resting on a still plate kept a leapfrog velocity of
-// 4e-5 mm/s and friction made it creep at 1e-4 mm/s). `touching` holds, per plate (base, lid),
-// whether a sphere of the rod touched it at the previous kick; a plate newly touched gives the
-// rod its noise kick. Returns the deepest overlap over its sphere's diameter.
+// kPredictorPasses fixed-point passes, each closer by the factor c_k h / (2 m_k) ~ 0.01 at 200
+// sub-steps per contact time, so that the damping does not lag (with the lag a lone contact's
+// restitution was 1 % off at 50 sub-steps; one pass leaves the lone rod's speed as three did,
+// 10.79 +- 0.12 against 10.96 +- 0.13 mm/s, and the rods alone 30 % cheaper). `touching` holds,
+// per plate (base, lid), whether a sphere of the rod touched it at the previous kick; a plate
+// newly touched gives the rod its noise kick. Returns the deepest overlap over its sphere's
+// diameter.
 double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double h,
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {
