@@ -154,6 +154,24 @@ TEST(NeighbourList, SchedulesMissNoContact) {
   }
 }
 
+TEST(NeighbourList, SchedulesMissNoContactWithSoftRodPlateContact) {
+  // The soft rod-plate contact (core/src/soft_plate_contacts.hpp) redoes a rod's step in
+  // sub-steps and moves it where the impulses would not: its rods must still be touched and
+  // rescheduled, also those whose contact goes on from the last step without a contact found now
+  // (with budgets of zero, so that every touch carries a rod's pairs forward). Not shown to be
+  // sensitive to that last part: leaving those rods untouched did not make it fail (they are
+  // leaving the plate, and the spring's last push changes their velocity little).
+  for (const StirredCase& c : kStirredCases) {
+    const Simulator sim = run_stirred(c, [](Model& m) {
+      m.rod_plate_contact = RodPlateContact::soft;
+      m.rod_budget_speed = 1e-9; // every touch carries the rod's pairs forward
+      m.rod_budget_jump = 1e-12;
+    });
+    EXPECT_EQ(sim.state().work.schedule_misses, 0u) << c.name();
+    EXPECT_GT(sim.state().work.soft_plate_rods, 1000u) << c.name();
+  }
+}
+
 TEST(NeighbourList, RodBudgetsMissNoContact) {
   // Within its budget a touched rod's pairs are not carried forward: the allowances that every
   // pair test adds for its rods (closing 2 B dt per step, gap less J) keep the schedule right
