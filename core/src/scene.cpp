@@ -568,6 +568,12 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
                             : RodPlateContact::impulse;
   m.rod_plate_contact_time = num(scene, "/solver/rod_plate_contact_time");
   m.rod_plate_contact_substeps = scene.at("solver").at("rod_plate_contact_substeps").get<int>();
+  // A soft contact shorter than a few steps could begin and end within one step, unseen by the
+  // narrow phase, which looks at the steps' ends.
+  if (m.rod_plate_contact == RodPlateContact::soft && m.rod_plate_contact_time < 4 * m.dt)
+    fail(source, "/solver/rod_plate_contact_time",
+         "must be at least 4 /time/dt (" + std::to_string(4 * m.dt) +
+             " s) with /solver/rod_plate_contact = \"soft\"");
   if (m.rod_plate_contact == RodPlateContact::soft &&
       (m.late_impacts == LateImpacts::time_of_impact || m.rod_plate_window > 0))
     fail(source, "/solver/rod_plate_contact",

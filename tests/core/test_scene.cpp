@@ -246,6 +246,22 @@ TEST(SceneValidation, BadChoiceStrings) {
   expect_rejected(tiny_with({{"noise", {{"mode", 1}}}}), "/noise/mode", {"expected a string"});
 }
 
+TEST(SceneValidation, SoftRodPlateContactCombinations) {
+  // The soft contact resolves rod-plate contacts in time itself, and must last long enough that
+  // the steps' ends see it.
+  expect_rejected(
+      tiny_with({{"solver", {{"rod_plate_contact", "soft"}, {"late_impacts", "time_of_impact"}}}}),
+      "/solver/rod_plate_contact", {"\"time_of_impact\""});
+  expect_rejected(
+      tiny_with({{"solver", {{"rod_plate_contact", "soft"}, {"rod_plate_window", 1e-6}}}}),
+      "/solver/rod_plate_contact", {"/solver/rod_plate_window = 0"});
+  expect_rejected(
+      tiny_with({{"solver", {{"rod_plate_contact", "soft"}, {"rod_plate_contact_time", 5e-6}}}}),
+      "/solver/rod_plate_contact_time", {"at least 4 /time/dt"});
+  expect_rejected(tiny_with({{"solver", {{"rod_plate_contact", "hard"}}}}),
+                  "/solver/rod_plate_contact", {"one of \"impulse\" \"soft\""});
+}
+
 TEST(SceneValidation, BoxTooSmall) {
   // Periodic: the box must hold 3 (l + 1) mm = 16.5 mm for l = 4.5 mm, i.e. L >= 3.67.
   expect_rejected(
