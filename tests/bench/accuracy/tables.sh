@@ -418,3 +418,37 @@ escape_table() {
   late_tables "(iv g) The rods alone over 32 s from a random start (time_of_impact), 4 s columns" "$d/late_long_in_time.jsonl" 4
 [[ ! -s $d/late_long_substeps.jsonl ]] ||
   late_tables "(iv g) The rods alone over 16 s from a random start (time_of_impact, 8 sub-steps), 4 s columns" "$d/late_long_substeps.jsonl" 4
+# (iv j) windows and the soft rod-plate contact: the lone rod, one row per run
+lone_variant_table() {
+  echo
+  echo "### $1"
+  echo
+  echo "| dt (us) | settings | along the axis (mm/s) | starts head first | their speed | CPU s per simulated s |"
+  echo "|---|---|---|---|---|---|"
+  jq -r '"| \(.dt*1e6) | \([.sets[] | select(. != "noise.eps=0")] | join(", ")) | \(.mean_speed*100|round/100) +- \(.speed_error*100|round/100) | \(.head_first_starts) / \(.starts) | \(.head_first_mean*100|round/100) | \(.cpu_per_sim_s*1000|round/1000) |"' "$2"
+}
+# ... and many rods, one row per run: tail first and along the axis per 2 s
+rods_variant_table() {
+  echo
+  echo "### $1"
+  echo
+  echo "| dt (us) | settings | quantity | per 2 s | CPU s per simulated s |"
+  echo "|---|---|---|---|---|"
+  jq -r 'def pairs(f): [range(0; (f|length); 2) as $i | f[$i:$i+2] | add / length];
+    "| \(.dt*1e6) | \([.sets[] | select(test("area_fraction") | not)] | join(", ")) | tail first (%) | \(pairs(.rod_reversed_blocks) | map(. * 100 | round | tostring) | join(", ")) | \(.cpu_per_sim_s*10|round/10) |",
+    "| \(.dt*1e6) | | along the axis (mm/s) | \(pairs(.rod_along_blocks) | map(. * 10 | round / 10 | tostring) | join(", ")) | |"' "$2"
+}
+[[ ! -s $d/window_lone.jsonl ]] || lone_variant_table "(iv j) The lone rod with a landing window" "$d/window_lone.jsonl"
+[[ ! -s $d/window_rods.jsonl ]] || rods_variant_table "(iv j) The rods alone with a landing window" "$d/window_rods.jsonl"
+[[ ! -s $d/soft_lone.jsonl ]] || lone_variant_table "(iv j) The lone rod with the soft rod-plate contact" "$d/soft_lone.jsonl"
+for section in soft_rods soft_mixture soft_long; do
+  [[ ! -s $d/$section.jsonl ]] || rods_variant_table "(iv j) Many rods with the soft rod-plate contact ($section)" "$d/$section.jsonl"
+done
+if [[ -s $d/soft_kicks.jsonl ]]; then
+  echo
+  echo "### (iv j) The lone rod knocked, with the soft rod-plate contact"
+  echo
+  echo "| kick | dt (us) | head -> tail | tail -> head | CPU s |"
+  echo "|---|---|---|---|---|"
+  jq -r '"| \(.kick_type) \(.kick) | \(.dt*1e6) | \(.head_to_tail) / \(.kicks_from_head_first) | \(.tail_to_head) / \(.kicks_from_tail_first) | \(.cpu_s|round) |"' "$d/soft_kicks.jsonl"
+fi
