@@ -14,7 +14,7 @@
 # late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more late_long_eps0
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
 # kick_transitions late_long_e067 window_lone window_rods soft_lone soft_rods soft_kicks
-# soft_mixture soft_long flock_solver tau tau_dt (default:
+# soft_mixture soft_long soft_order flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
 # which are run by name).
@@ -351,6 +351,10 @@ for section in "${sections[@]}"; do
         --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft
       run soft_long flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
         --block 1 --set solver.rod_plate_contact=soft ;;
+    soft_order)  # (iv j): late_order's flock from the aligned start (L = 10, 32 s), seed 1 at 2.5
+      # us, with the soft rod-plate contact (default 200 sub-steps per contact time; ~12 CPU min)
+      run soft_order flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
+        --block 2 --set box.L=10 --set initial.type=aligned --set solver.rod_plate_contact=soft ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \
