@@ -677,13 +677,16 @@ std::string time_step_caveat(const Model& m) {
   const bool lone_rod_resolved = m.rod_count == 1 &&
                                  m.late_impacts == LateImpacts::time_of_impact &&
                                  m.dt / m.rod_plate_substeps <= 6.25e-7 * (1 + 1e-9);
-  if (rods && duration > validated_duration * (1 + 1e-9) && !lone_rod_resolved) {
+  // With the soft rod-plate contact the rods do not turn tail first ((iv j)).
+  const bool soft = m.rod_plate_contact == RodPlateContact::soft;
+  if (rods && duration > validated_duration * (1 + 1e-9) && !lone_rod_resolved && !soft) {
     out << (out.tellp() > 0 ? "; " : "") << "a run of " << duration
         << " s with rods is longer than the " << validated_duration
         << " s after a random start that the rods' step is validated for: later the share of "
            "rods running tail first settles at a level that depends on the step at which "
            "sustained rod-plate contact is solved (rods alone: 34 % at 5 us, 54 % at 2.5 us, 89 % "
-           "at 0.3125 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g))";
+           "at 0.3125 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g)); with --set "
+           "solver.rod_plate_contact=soft they do not turn tail first (docs/ACCURACY.md (iv j))";
     if (m.rod_count > 1)
       out << "; in the flock the rods' heads stay aligned while the order of their motion falls "
              "with that share (docs/ACCURACY.md (iv h))";

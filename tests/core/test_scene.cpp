@@ -528,6 +528,11 @@ TEST(SceneTimeStep, CaveatForRodsBeyondTheFirstSecond) {
   EXPECT_EQ(caveat(resolved).find("a run of"), std::string::npos) << caveat(resolved);
   resolved["solver"]["rod_plate_substeps"] = 4; // 1.25 us: not resolved
   EXPECT_NE(caveat(resolved).find("a run of"), std::string::npos);
+  EXPECT_NE(note.find("solver.rod_plate_contact=soft"), std::string::npos) << note;
+  // (iv j): with the soft rod-plate contact the long run needs no note.
+  json soft = lasting(2, 20.0, 2.5e-6);
+  soft["solver"] = {{"rod_plate_contact", "soft"}};
+  EXPECT_EQ(caveat(soft), "");
   const std::string both = caveat(lasting(2, 2.0, 5e-6));
   EXPECT_NE(both.find("time.dt = 5 us"), std::string::npos) << both;
   EXPECT_NE(both.find("; a run of 2 s"), std::string::npos) << both;
