@@ -39,15 +39,20 @@ SphereGaps sphere_gaps(const Model& m, const RodMotion& rod, double base_z, std:
   return {z - r - base_z, m.lid ? base_z + m.gap - z - r : INFINITY};
 }
 
-// Whether any sphere of the rod overlaps a plate at time t.
-bool overlaps(const Model& m, const RodMotion& rod, double t) {
+// Whether any sphere of the rod overlaps the base, and the lid, at time t.
+struct Overlapping {
+  bool base = false, lid = false;
+  bool any() const { return base || lid; }
+};
+Overlapping overlapping_plates(const Model& m, const RodMotion& rod, double t) {
   const double base_z = m.base_height(t);
+  Overlapping out;
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
     const SphereGaps g = sphere_gaps(m, rod, base_z, k);
-    if (g.below < 0 || g.above < 0)
-      return true;
+    out.base |= g.below < 0;
+    out.lid |= g.above < 0;
   }
-  return false;
+  return out;
 }
 
 using PlateTouch = SoftPlateScratch::Touch;
@@ -165,8 +170,8 @@ double redo_step(const Model& m, State& s, std::size_t r, const SoftLaw& law,
       int(std::ceil(m.dt * m.rod_plate_contact_substeps / m.rod_plate_contact_time - 1e-9));
   const double h = m.dt / substeps;
   RodMotion rod = fly_rod(m, rod_motion(s, r), t_start - t_end);
-  bool touching[2] = {overlaps(m, rod, t_start), false}; // a contact going on: no new kick
-  touching[1] = touching[0];
+  const Overlapping start = overlapping_plates(m, rod, t_start);
+  bool touching[2] = {start.base, start.lid}; // a contact going on: no new kick
   double deepest = kick(m, s, r, rod, t_start, 0.5 * h, h, 0, law, touching, touches);
   for (int j = 1; j <= substeps; ++j) {
     rod = fly_rod(m, rod, h);
@@ -185,7 +190,7 @@ const std::vector<char>& rods_overlapping_plates(const Model& m, const State& s,
   if (scratch.stale) {
     scratch.overlapping.assign(m.rod_count, 0);
     for (std::size_t r = 0; r < m.rod_count; ++r)
-      scratch.overlapping[r] = overlaps(m, rod_motion(s, r), s.time);
+      scratch.overlapping[r] = overlapping_plates(m, rod_motion(s, r), s.time).any();
     scratch.stale = false;
   }
   return scratch.overlapping;
@@ -245,7 +250,8 @@ double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>&
 
 void finish_soft_plate_contacts(const Model& m, const State& s, SoftPlateScratch& scratch) {
   for (const int r : scratch.marked) {
-    scratch.overlapping[std::size_t(r)] = overlaps(m, rod_motion(s, std::size_t(r)), s.time);
+    scratch.overlapping[std::size_t(r)] =
+        overlapping_plates(m, rod_motion(s, std::size_t(r)), s.time).any();
     scratch.mark[std::size_t(r)] = 0;
   }
   scratch.marked.clear();

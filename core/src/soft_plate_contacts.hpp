@@ -15,12 +15,15 @@
 // rate delta' (mm/s), lever arm r from the centre of mass to the contact point, n the plate's
 // normal into the rod:
 //     F_n = k delta + c_k delta'   (its sign kept while delta > 0, as in LAMMPS's hooke),
-//     k = M (pi^2 + ln^2 e) / T^2,   c_k = 2 zeta sqrt(k m_k),   zeta = -ln e / sqrt(pi^2 + ln^2
-//     e), 1 / m_k = 1 / M + (r x n) . I^-1 (r x n)     (the contact's effective mass),
+//     k = M (pi^2 + ln^2 e) / T^2,
+//     c_k = 2 zeta sqrt(k m_k),   zeta = -ln e / sqrt(pi^2 + ln^2 e),
+//     1 / m_k = 1 / M + (r x n) . I^-1 (r x n)   (the contact's effective mass),
 // so that a contact alone restitutes exactly e (rod_plate's) and lasts about T
 // (solver.rod_plate_contact_time; T exactly for a contact through the centre of mass); e = 0
-// is the critically damped limit (zeta = 1). Friction: F_t = -min(mu max(F_n, 0), gamma_k |v_t|)
-// v_t / |v_t|, gamma_k = 10 m_k / T (regularised Coulomb: sticking relaxes the slip in T / 10).
+// is the critically damped limit (zeta = 1). Friction, Coulomb's regularised over a sub-step h:
+//     F_t = -min(mu max(F_n, 0), m_t |v_t| / (N h)) v_t / |v_t|,
+// m_t the contact's effective mass along its slip v_t, N the rod's touching spheres: each stops
+// at most its share of its slip in one sub-step, so that together they never reverse it.
 //
 // Which rods. At every step, each rod whose contacts are all with the plates, or that ended the
 // last step overlapping a plate (its contact goes on), has its step redone from its start: flown
