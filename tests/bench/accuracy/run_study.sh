@@ -13,7 +13,8 @@
 # late_escape_substeps late_long_in_time late_long_substeps flock_dt_starts_in_time
 # late_escape_variants late_long_end_of_step late_long_finest late_long_finest_more late_long_eps0
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
-# kick_transitions late_long_e067 window_lone window_rods soft_lone soft_rods soft_kicks
+# kick_transitions late_long_e067 window_lone window_rods soft_lone soft_lone_long_contact
+# soft_rods soft_kicks
 # soft_mixture soft_long soft_order flock_solver tau tau_dt (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
@@ -320,6 +321,12 @@ for section in "${sections[@]}"; do
       for dt in 5e-6 1.25e-6 6.25e-7; do
         run soft_lone rod --dt $dt --seeds 1:16 --seconds 2 --transient 0.2 "${soft[@]}" \
           --set solver.rod_plate_contact_substeps=200; done ;;
+    soft_lone_long_contact)  # (iv j): soft_lone at contact times near LAMMPS's at E = 1e9 Pa
+      # (~75 us), 200 sub-steps per contact time (~1 CPU min)
+      for T in 7.5e-5 1e-4 2e-4; do
+        run soft_lone_long_contact rod --dt 2.5e-6 --seeds 1:16 --seconds 2 --transient 0.2 \
+          --set noise.eps=0 --set solver.rod_plate_contact=soft \
+          --set solver.rod_plate_contact_time=$T; done ;;
     soft_rods)  # (iv j): late_long's rods alone over 12 s with the soft rod-plate contact (20 us):
       # seeds 1-2 at 2.5 us with 50 sub-steps per contact time, seed 1 with 200, at 0.625 us, and
       # without noise (~35 CPU min)

@@ -441,6 +441,8 @@ rods_variant_table() {
 [[ ! -s $d/window_lone.jsonl ]] || lone_variant_table "(iv j) The lone rod with a landing window" "$d/window_lone.jsonl"
 [[ ! -s $d/window_rods.jsonl ]] || rods_variant_table "(iv j) The rods alone with a landing window" "$d/window_rods.jsonl"
 [[ ! -s $d/soft_lone.jsonl ]] || lone_variant_table "(iv j) The lone rod with the soft rod-plate contact" "$d/soft_lone.jsonl"
+[[ ! -s $d/soft_lone_long_contact.jsonl ]] ||
+  lone_variant_table "(iv j) The lone rod with longer soft contacts" "$d/soft_lone_long_contact.jsonl"
 for section in soft_rods soft_mixture soft_long; do
   [[ ! -s $d/$section.jsonl ]] || rods_variant_table "(iv j) Many rods with the soft rod-plate contact ($section)" "$d/$section.jsonl"
 done
