@@ -2,6 +2,8 @@
 // A rod's spheres against the plates while the rod flies: the gap and its rate at a pose and a
 // time, and the rod's motion read from and written to the State. Shared by the stages that redo
 // a rod's step from its start (rod_impacts.hpp, soft_plate_contacts.hpp).
+#include <cmath>
+
 #include "free_flight.hpp"
 #include "rodbead/model.hpp"
 #include "rodbead/state.hpp"
@@ -18,11 +20,20 @@ inline double sphere_height(const Model& m, const RodMotion& rod, int k) {
   return rod.position.z() + m.rod.offset[std::size_t(k)] * rod.axis.z();
 }
 
+// Surface gaps (mm) of sphere k to the base at base_z and to the lid (infinite without one),
+// negative when overlapping.
+struct SphereGaps {
+  double below, above;
+};
+inline SphereGaps sphere_gaps(const Model& m, const RodMotion& rod, double base_z, int k) {
+  const double z = sphere_height(m, rod, k), r = m.rod.radius[std::size_t(k)];
+  return {z - r - base_z, m.lid ? base_z + m.gap - z - r : INFINITY};
+}
+
 // Surface gap (mm) of the sphere to its plate at time t, negative when overlapping.
 inline double plate_gap(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
-  const double z = sphere_height(m, rod, p.k), r = m.rod.radius[std::size_t(p.k)];
-  const double base = m.base_height(t);
-  return p.side > 0 ? z - r - base : base + m.gap - z - r;
+  const SphereGaps g = sphere_gaps(m, rod, m.base_height(t), p.k);
+  return p.side > 0 ? g.below : g.above;
 }
 
 // The gap's rate (mm/s): the contact point's normal velocity relative to the plate.

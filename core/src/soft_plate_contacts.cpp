@@ -29,16 +29,6 @@ SoftLaw soft_law(const Model& m) {
   return {stiffness, e > 0 ? -log_e / std::sqrt(pi2 + log_e * log_e) : 1.0};
 }
 
-// The gaps (mm) of the rod's sphere k to the base and to the lid (infinite without one) at a
-// pose, the plates at base_z.
-struct SphereGaps {
-  double below, above;
-};
-SphereGaps sphere_gaps(const Model& m, const RodMotion& rod, double base_z, std::size_t k) {
-  const double z = rod.position.z() + m.rod.offset[k] * rod.axis.z(), r = m.rod.radius[k];
-  return {z - r - base_z, m.lid ? base_z + m.gap - z - r : INFINITY};
-}
-
 // Whether any sphere of the rod overlaps the base, and the lid, at time t.
 struct Overlapping {
   bool base = false, lid = false;
@@ -48,7 +38,7 @@ Overlapping overlapping_plates(const Model& m, const RodMotion& rod, double t) {
   const double base_z = m.base_height(t);
   Overlapping out;
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
-    const SphereGaps g = sphere_gaps(m, rod, base_z, k);
+    const SphereGaps g = sphere_gaps(m, rod, base_z, int(k));
     out.base |= g.below < 0;
     out.lid |= g.above < 0;
   }
@@ -63,7 +53,7 @@ void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, d
   const double base_z = m.base_height(t);
   out.clear();
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
-    const SphereGaps g = sphere_gaps(m, rod, base_z, k);
+    const SphereGaps g = sphere_gaps(m, rod, base_z, int(k));
     for (const int plate : {0, 1}) {
       const double gap = plate == 0 ? g.below : g.above;
       if (!(gap < 0))
