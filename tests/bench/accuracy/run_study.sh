@@ -15,7 +15,8 @@
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
 # kick_transitions late_long_e067 window_lone window_rods soft_lone soft_lone_long_contact
 # soft_rods soft_kicks
-# soft_mixture soft_long soft_order flock_solver tau tau_dt (default:
+# soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 flock_solver tau tau_dt
+# (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
 # which are run by name).
@@ -358,6 +359,12 @@ for section in "${sections[@]}"; do
         --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft
       run soft_long flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
         --block 1 --set solver.rod_plate_contact=soft ;;
+    soft_long_seed2)  # (iv j): soft_long's rods alone over 32 s, seed 2 (~13 CPU min)
+      run soft_long_seed2 flock --independent --dt 2.5e-6 --seeds 2:2 --seconds 32 --transient 0 \
+        --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft ;;
+    soft_order_seed2)  # (iv j): soft_order at seed 2 (~12 CPU min)
+      run soft_order_seed2 flock --independent --dt 2.5e-6 --seeds 2:2 --seconds 32 --transient 0 \
+        --block 2 --set box.L=10 --set initial.type=aligned --set solver.rod_plate_contact=soft ;;
     soft_order)  # (iv j): late_order's flock from the aligned start (L = 10, 32 s), seed 1 at 2.5
       # us, with the soft rod-plate contact (default 200 sub-steps per contact time; ~12 CPU min)
       run soft_order flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \

@@ -443,7 +443,7 @@ rods_variant_table() {
 [[ ! -s $d/soft_lone.jsonl ]] || lone_variant_table "(iv j) The lone rod with the soft rod-plate contact" "$d/soft_lone.jsonl"
 [[ ! -s $d/soft_lone_long_contact.jsonl ]] ||
   lone_variant_table "(iv j) The lone rod with longer soft contacts" "$d/soft_lone_long_contact.jsonl"
-for section in soft_rods soft_mixture soft_long; do
+for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2; do
   [[ ! -s $d/$section.jsonl ]] || rods_variant_table "(iv j) Many rods with the soft rod-plate contact ($section)" "$d/$section.jsonl"
 done
 if [[ -s $d/soft_kicks.jsonl ]]; then
