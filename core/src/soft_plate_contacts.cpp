@@ -47,16 +47,24 @@ Overlapping overlapping_plates(const Model& m, const RodMotion& rod, double t) {
 
 using PlateTouch = SoftPlateScratch::Touch;
 
-// The rod's spheres pressed into a plate at time t.
+// The rod's spheres pressed into a plate at time t, or close enough to reach it within `reach`
+// seconds (the kick's window: its overlap is integrated over the window, kick below).
 void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, double t,
-            const SoftLaw& law, std::vector<PlateTouch>& out) {
+            double reach, const SoftLaw& law, std::vector<PlateTouch>& out) {
   const double base_z = m.base_height(t);
+  // The fastest a sphere's gap can close: the rod's vertical speed, its spin times its reach to
+  // a contact point, the plate's peak speed.
+  const double lever = std::max(std::abs(m.rod.offset.front()), std::abs(m.rod.offset.back())) +
+                       *std::max_element(m.rod.radius.begin(), m.rod.radius.end());
+  const double closing =
+      std::abs(rod.velocity.z()) + rod.angular_velocity.norm() * lever + m.amplitude * m.omega();
+  const double margin = closing * reach * 1.01; // a margin for the gap's curvature
   out.clear();
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
     const SphereGaps g = sphere_gaps(m, rod, base_z, int(k));
     for (const int plate : {0, 1}) {
       const double gap = plate == 0 ? g.below : g.above;
-      if (!(gap < 0))
+      if (!(gap < margin))
         continue;
       const double side = plate == 0 ? 1.0 : -1.0, radius = m.rod.radius[k];
       const Vec3 lever = m.rod.offset[k] * rod.axis - Vec3(0, 0, side * radius);
@@ -68,9 +76,13 @@ void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, d
   }
 }
 
-// The touches' force and torque about the centre at the rod's velocities in `rod`, the plates
-// moving at plate_v; per plate, whether a sphere touches it and the approach rate of the first
-// that does.
+// The touches' mean force and torque about the centre over the window [t + lo, t + hi] at the
+// rod's velocities in `rod`, the plates moving at plate_v: each sphere's overlap extrapolated
+// linearly, delta(tau) = delta + delta' tau, and its force integrated over the part of the window
+// in which that is positive, so that a contact beginning or ending within a sub-step gets the
+// share of its force it has (without that, the first-order error at onset and separation made
+// the lone rod 8-16 % slow at 50 sub-steps per contact time). Per plate, whether a sphere touches
+// it within the window and the approach rate of the first that does.
 struct PlateForces {
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
   bool touching[2] = {false, false};
@@ -78,23 +90,39 @@ struct PlateForces {
 };
 
 PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia,
-                         const std::vector<PlateTouch>& touches, double plate_v, double h,
-                         const SoftLaw& law) {
+                         const std::vector<PlateTouch>& touches, double plate_v, double lo,
+                         double hi, double h, const SoftLaw& law) {
   PlateForces out;
   // Sticking: each touching sphere's friction stops at most its share of its slip in one
   // sub-step, so that together they never reverse it.
   const double stop_time = h * double(std::max<std::size_t>(touches.size(), 1));
+  const double window = hi - lo;
   for (const PlateTouch& c : touches) {
     const Vec3 point_v = rod.velocity + rod.angular_velocity.cross(c.lever);
     const double approach = -c.side * (point_v.z() - plate_v); // delta'
-    const double normal = law.stiffness * c.overlap + c.damping * approach;
+    // The part [a, b] of the window in which delta(tau) > 0.
+    double a = lo, b = hi;
+    if (approach > 0)
+      a = std::max(lo, -c.overlap / approach);
+    else if (approach < 0)
+      b = std::min(hi, -c.overlap / approach);
+    else if (!(c.overlap > 0))
+      continue;
+    if (!(b > a))
+      continue;
+    const double share = (b - a) / window;
+    const double normal =
+        (law.stiffness * (c.overlap * (b - a) + approach * 0.5 * (b * b - a * a)) +
+         c.damping * approach * (b - a)) /
+        window;
     Vec3 f(0, 0, c.side * normal);
     const Vec3 slip(point_v.x(), point_v.y(), 0);
     const double slip_speed = slip.norm();
     if (slip_speed > 0) {
       const Vec3 along = slip / slip_speed, slip_arm = c.lever.cross(along);
       const double slip_mass = 1 / (1 / m.rod.mass + slip_arm.dot(inverse_inertia * slip_arm));
-      f -= std::min(m.rod_plate.mu * std::max(normal, 0.0), slip_mass * slip_speed / stop_time) *
+      f -= std::min(m.rod_plate.mu * std::max(normal, 0.0),
+                    share * slip_mass * slip_speed / stop_time) *
            along;
     }
     out.force += f;
@@ -116,22 +144,22 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inver
 // per plate (base, lid), whether a sphere of the rod touched it at the previous kick; a plate
 // newly touched gives the rod its noise kick. Returns the deepest overlap over its sphere's
 // diameter.
-double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double h,
+double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double lo, double hi,
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {
   const Mat3 inverse_inertia = rod_inverse_inertia(m, rod.axis);
-  gather(m, rod, inverse_inertia, t, law, touches);
+  gather(m, rod, inverse_inertia, t, std::max(-lo, hi), law, touches);
   if (touches.empty()) {
     touching[0] = touching[1] = false;
     return 0;
   }
-  const double plate_v = m.base_velocity(t);
-  PlateForces f = plate_forces(m, rod, inverse_inertia, touches, plate_v, h_sub, law);
+  const double plate_v = m.base_velocity(t), h = hi - lo;
+  PlateForces f = plate_forces(m, rod, inverse_inertia, touches, plate_v, lo, hi, h_sub, law);
   for (int pass = 0; pass < kPredictorPasses && predict > 0; ++pass) {
     RodMotion predicted = rod;
     predicted.velocity += f.force * (predict / m.rod.mass);
     predicted.angular_velocity += inverse_inertia * f.torque * predict;
-    f = plate_forces(m, predicted, inverse_inertia, touches, plate_v, h_sub, law);
+    f = plate_forces(m, predicted, inverse_inertia, touches, plate_v, lo, hi, h_sub, law);
   }
   rod.velocity += f.force * (h / m.rod.mass);
   rod.angular_velocity += inverse_inertia * f.torque * h;
@@ -147,7 +175,7 @@ double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, d
   }
   double deepest = 0;
   for (const PlateTouch& c : touches)
-    deepest = std::max(deepest, c.overlap / c.diameter);
+    deepest = std::max(deepest, std::max(c.overlap, 0.0) / c.diameter);
   return deepest;
 }
 
@@ -162,12 +190,12 @@ double redo_step(const Model& m, State& s, std::size_t r, const SoftLaw& law,
   RodMotion rod = fly_rod(m, rod_motion(s, r), t_start - t_end);
   const Overlapping start = overlapping_plates(m, rod, t_start);
   bool touching[2] = {start.base, start.lid}; // a contact going on: no new kick
-  double deepest = kick(m, s, r, rod, t_start, 0.5 * h, h, 0, law, touching, touches);
+  double deepest = kick(m, s, r, rod, t_start, 0, 0.5 * h, h, 0, law, touching, touches);
   for (int j = 1; j <= substeps; ++j) {
     rod = fly_rod(m, rod, h);
     const double t = j == substeps ? t_end : t_start + h * j;
-    deepest = std::max(deepest, kick(m, s, r, rod, t, j == substeps ? 0.5 * h : h, h, 0.5 * h, law,
-                                     touching, touches));
+    deepest = std::max(deepest, kick(m, s, r, rod, t, -0.5 * h, j == substeps ? 0 : 0.5 * h, h,
+                                     0.5 * h, law, touching, touches));
   }
   set_rod_motion(s, r, rod);
   return deepest;

@@ -55,9 +55,12 @@ TEST(SoftPlateContacts, LoneEccentricContactTendsToTheRigidImpact) {
   // degrees. Rigid, Newton: j = (1 + e) u / (1 / M + x^2 / I_perp), x = s_0 cos(theta) its lever
   // along the plate; then v_z = -u + j / M, omega_y = -x j / I_perp (x < 0: the rod turns head
   // down). The soft contact gives that up to its sub-steps' error and the rod's turn during the
-  // contact (omega T <= 5e-4 rad). Measured errors of v_z / u and omega_y (relative), e = 0.1:
-  // 2.1e-3 / 4.0e-3 at 50 sub-steps per contact time (T = 20 us, dt = T / 8), 3.1e-4 / 6.0e-4 at
-  // 200, 6.1e-5 / 1.2e-4 at 800; T = 2 us: 3.8e-3 / 7.2e-3, 1.3e-3 / 2.6e-3, 1.1e-4 / 2.0e-4.
+  // contact (omega T <= 5e-4 rad). Measured errors of v_z / u and omega_y (relative), e = 0.1,
+  // dt = T / 8: 1.3e-4 / 2.6e-4 at 50 sub-steps per contact time (T = 20 us), 2.4e-5 / 4.6e-5 at
+  // 800; T = 2 us: 7.2e-5 / 1.4e-4 and 1.4e-6 / 2.8e-6. (Before each kick's force was integrated
+  // over the part of its window in contact: 2.1e-3 / 4.0e-3 at 50, 6.1e-5 / 1.2e-4 at 800.) At
+  // e = 0 the contact, critically damped, lasts longer and the rod turns more during it: 1.6e-4 /
+  // 3.6e-4 at 800, T = 20 us.
   const double tilt = M_PI / 6, u = 50;
   for (const double e : {0.1, 0.5, 0.0})
     for (const double T : {2e-5, 2e-6})
@@ -69,7 +72,7 @@ TEST(SoftPlateContacts, LoneEccentricContactTendsToTheRigidImpact) {
         const double x = m.rod.offset.front() * std::cos(tilt);
         const double j = (1 + e) * u / (1 / m.rod.mass + x * x * m.rod.inverse_inertia_perp);
         const double vz = -u + j / m.rod.mass, wy = -x * j * m.rod.inverse_inertia_perp;
-        const double tolerance = substeps == 50 ? 1e-2 : 5e-4;
+        const double tolerance = substeps == 50 ? 1e-3 : 3e-4;
         EXPECT_NEAR(s.rods.velocity[0].z(), vz, tolerance * u)
             << "e " << e << " T " << T << " n " << substeps;
         EXPECT_NEAR(s.rods.angular_velocity[0].y(), wy, 2 * tolerance * std::abs(wy))
@@ -83,8 +86,9 @@ TEST(SoftPlateContacts, NearlyFlatLandingIsContinuousInTheTilt) {
   // taken together (tests/core/test_contacts.cpp): no limit as the tilt goes to zero. With a
   // contact of 20 us the spin after the landing grows with the tilt from the flat landing's.
   // Measured (omega_y, rad/s, at tilt 0, 1e-6, 1e-5, 1e-4, 1e-3 rad): 800 sub-steps per contact
-  // time 0.217, 0.325, 1.173, 9.138, 13.325; 3200: 0.270, 0.383, 1.181, 9.153, 13.319;
-  // 50: 0.699, 0.985, 1.394, 8.863, 13.472 (the error of n sub-steps per contact time is in
+  // time 0.286, 0.374, 1.177, 9.154, 13.320; 3200: 0.288, 0.376, 1.179, 9.155, 13.320; 200:
+  // 0.263, 0.345, 1.146, 9.128, 13.320; 50: 0.075, 0.233, 0.874, 8.750, 13.326 (the error of n
+  // sub-steps per contact time is in
   // docs/ACCURACY.md (iv j)). Flat, the seven contacts act as one and are overdamped together
   // (each has the damping that makes it alone restitute e, so together they have sqrt(7) times a
   // lone contact's damping ratio): the rod lands nearly dead (0.8 mm/s back).
