@@ -29,8 +29,9 @@
 // last step overlapping a plate (its contact goes on), has its step redone from its start: flown
 // back (free flight is exact), then leapfrog sub-steps (kick h/2, fly h, kick h, ..., kick h/2)
 // of at most T / n (solver.rod_plate_contact_substeps n = 200: the lone rod's speed within 2 % of n
-// = 800, where n = 50 is 8 % slow, docs/ACCURACY.md (iv j)), forces from every overlapping sphere
-// at the velocities predicted for their time (kick in soft_plate_contacts.cpp). Its plate contacts
+// = 800, docs/ACCURACY.md (iv j)), each kick's force integrated over the part of its window in
+// which the sphere's linearly extrapolated overlap is positive, at the velocities predicted for
+// the kick (kick and plate_forces in soft_plate_contacts.cpp). Its plate contacts
 // are then taken out of the step's contact list: neither the impulse solver nor the overlap
 // projection sees them (the overlap, ~1e-3 of a diameter, is the contact's own). A rod that also
 // touches a bead, a rod or a side wall has its plate contacts solved as impulses with the rest of
