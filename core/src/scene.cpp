@@ -568,11 +568,13 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
                             : RodPlateContact::impulse;
   m.rod_plate_contact_time = num(scene, "/solver/rod_plate_contact_time");
   m.rod_plate_contact_substeps = scene.at("solver").at("rod_plate_contact_substeps").get<int>();
-  // A soft contact shorter than a few steps could begin and end within one step, unseen by the
-  // narrow phase, which looks at the steps' ends.
-  if (m.rod_plate_contact == RodPlateContact::soft && m.rod_plate_contact_time < 4 * m.dt)
+  // A soft contact shorter than a step could begin and end between the steps' ends, where the
+  // narrow phase looks; an eccentric contact lasts about sqrt(m_k / M) T, down to 0.65 T for the
+  // paper's rod, so T must be at least 2 dt.
+  if (m.rod_plate_contact == RodPlateContact::soft &&
+      m.rod_plate_contact_time < 2 * m.dt * (1 - 1e-9))
     fail(source, "/solver/rod_plate_contact_time",
-         "must be at least 4 /time/dt (" + std::to_string(4 * m.dt) +
+         "must be at least 2 /time/dt (" + std::to_string(2 * m.dt) +
              " s) with /solver/rod_plate_contact = \"soft\"");
   if (m.rod_plate_contact == RodPlateContact::soft &&
       (m.late_impacts == LateImpacts::time_of_impact || m.rod_plate_window > 0))

@@ -256,8 +256,8 @@ TEST(SceneValidation, SoftRodPlateContactCombinations) {
       tiny_with({{"solver", {{"rod_plate_contact", "soft"}, {"rod_plate_window", 1e-6}}}}),
       "/solver/rod_plate_contact", {"/solver/rod_plate_window = 0"});
   expect_rejected(
-      tiny_with({{"solver", {{"rod_plate_contact", "soft"}, {"rod_plate_contact_time", 5e-6}}}}),
-      "/solver/rod_plate_contact_time", {"at least 4 /time/dt"});
+      tiny_with({{"solver", {{"rod_plate_contact", "soft"}, {"rod_plate_contact_time", 4e-6}}}}),
+      "/solver/rod_plate_contact_time", {"at least 2 /time/dt"});
   expect_rejected(tiny_with({{"solver", {{"rod_plate_contact", "hard"}}}}),
                   "/solver/rod_plate_contact", {"one of \"impulse\" \"soft\""});
 }
