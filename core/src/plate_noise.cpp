@@ -28,18 +28,18 @@ std::uint64_t apply_plate_noise(const Model& m, State& s, const std::vector<Cont
     max_speed[c.body_a] = std::max(max_speed[c.body_a], approach);
   }
   for (int rod : kicked) {
-    kick_rod(m, s, std::size_t(rod), max_speed[rod]);
+    double& wz = s.rods.angular_velocity[rod].z();
+    wz = kicked_spin(m, s, std::size_t(rod), max_speed[rod], wz);
     max_speed[rod] = 0;
     ++draws;
   }
   return draws;
 }
 
-void kick_rod(const Model& m, State& s, std::size_t rod, double approach) {
+double kicked_spin(const Model& m, State& s, std::size_t rod, double approach, double wz) {
   const double eta = random_sign(m.seed, std::uint64_t(rod), s.rods.plate_impacts[rod]++);
   const double kick = m.noise_eps * approach * eta;
-  double& wz = s.rods.angular_velocity[rod].z();
-  wz = m.noise_mode == NoiseMode::set ? kick : wz + kick;
+  return m.noise_mode == NoiseMode::set ? kick : wz + kick;
 }
 
 } // namespace rodbead

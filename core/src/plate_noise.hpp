@@ -25,7 +25,8 @@ std::uint64_t apply_plate_noise(const Model& model, State& state,
                                 const std::vector<Contact>& contacts,
                                 const std::vector<double>& approach_speed, NoiseScratch& scratch);
 
-// One rod's kick for an impact at normal approach speed `approach` (mm/s), one draw.
-void kick_rod(const Model& model, State& state, std::size_t rod, double approach);
+// The z spin of rod `rod`, now wz, after its kick for an impact at normal approach speed
+// `approach` (mm/s): one draw, counted in the rod's impact counter in `state`.
+double kicked_spin(const Model& model, State& state, std::size_t rod, double approach, double wz);
 
 } // namespace rodbead

@@ -11,14 +11,18 @@
 namespace rodbead {
 namespace {
 
-// Per rod this step: bits for a plate contact and for anything else (another body, a side wall, a
-// deep overlap); a rod with only the first is solved soft.
-constexpr std::uint8_t kPlatesOnly = 1, kOther = 2;
+// Per rod this step: bits for a plate contact, for anything else (another body, a side wall, a
+// deep overlap) and for a contact going on from the last step; a rod without the second is
+// solved soft.
+constexpr std::uint8_t kPlatesOnly = 1, kOther = 2, kGoingOn = 4;
 constexpr int kPredictorPasses = 1;
 
-// The spring constant and damping ratio of the law (soft_plate_contacts.hpp).
+// The spring constant and damping ratio of the law (soft_plate_contacts.hpp), and what bounds how
+// fast a sphere's gap can close: the farthest contact point from the centre of mass and the
+// plate's peak speed.
 struct SoftLaw {
-  double stiffness, zeta; // mg/s^2, 1
+  double stiffness, zeta;    // mg/s^2, 1
+  double reach, plate_speed; // mm, mm/s
 };
 
 SoftLaw soft_law(const Model& m) {
@@ -26,7 +30,10 @@ SoftLaw soft_law(const Model& m) {
   const double pi2 = M_PI * M_PI;
   const double log_e = e > 0 ? std::log(e) : 0.0;
   const double stiffness = m.rod.mass * (pi2 + log_e * log_e) / (T * T);
-  return {stiffness, e > 0 ? -log_e / std::sqrt(pi2 + log_e * log_e) : 1.0};
+  const double reach = std::max(std::abs(m.rod.offset.front()), std::abs(m.rod.offset.back())) +
+                       *std::max_element(m.rod.radius.begin(), m.rod.radius.end());
+  return {stiffness, e > 0 ? -log_e / std::sqrt(pi2 + log_e * log_e) : 1.0, reach,
+          m.amplitude * m.omega()};
 }
 
 // Whether any sphere of the rod overlaps the base, and the lid, at time t.
@@ -54,10 +61,8 @@ void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, d
   const double base_z = m.base_height(t);
   // The fastest a sphere's gap can close: the rod's vertical speed, its spin times its reach to
   // a contact point, the plate's peak speed.
-  const double lever = std::max(std::abs(m.rod.offset.front()), std::abs(m.rod.offset.back())) +
-                       *std::max_element(m.rod.radius.begin(), m.rod.radius.end());
   const double closing =
-      std::abs(rod.velocity.z()) + rod.angular_velocity.norm() * lever + m.amplitude * m.omega();
+      std::abs(rod.velocity.z()) + rod.angular_velocity.norm() * law.reach + law.plate_speed;
   const double margin = closing * reach * 1.01; // a margin for the gap's curvature
   out.clear();
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
@@ -166,9 +171,8 @@ double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, d
   for (const int plate : {0, 1}) {
     if (f.touching[plate] && !touching[plate] && m.noise_eps != 0 &&
         f.onset_speed[plate] > m.restitution_threshold) {
-      set_rod_motion(s, r, rod);
-      kick_rod(m, s, r, f.onset_speed[plate]);
-      rod.angular_velocity = s.rods.angular_velocity[r];
+      rod.angular_velocity.z() =
+          kicked_spin(m, s, r, f.onset_speed[plate], rod.angular_velocity.z());
       ++s.work.noise_draws;
     }
     touching[plate] = f.touching[plate];
@@ -203,15 +207,16 @@ double redo_step(const Model& m, State& s, std::size_t r, const SoftLaw& law,
 
 } // namespace
 
-const std::vector<char>& rods_overlapping_plates(const Model& m, const State& s,
-                                                 SoftPlateScratch& scratch) {
+const std::vector<int>& rods_overlapping_plates(const Model& m, const State& s,
+                                                SoftPlateScratch& scratch) {
   if (scratch.stale) {
-    scratch.overlapping.assign(m.rod_count, 0);
+    scratch.going_on.clear();
     for (std::size_t r = 0; r < m.rod_count; ++r)
-      scratch.overlapping[r] = overlapping_plates(m, rod_motion(s, r), s.time).any();
+      if (overlapping_plates(m, rod_motion(s, r), s.time).any())
+        scratch.going_on.push_back(int(r));
     scratch.stale = false;
   }
-  return scratch.overlapping;
+  return scratch.going_on;
 }
 
 double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>& contacts,
@@ -228,6 +233,8 @@ double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>&
       marked.push_back(body);
     mark[std::size_t(body)] |= value;
   };
+  for (const int r : scratch.going_on)
+    set(r, kGoingOn);
   const double deep = kDeepOverlapSpeed * m.rod_plate_contact_time / M_PI;
   for (const Contact& c : contacts) {
     const bool plate = c.kind == ContactKind::base || c.kind == ContactKind::lid;
@@ -235,20 +242,13 @@ double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>&
     if (!plate)
       set(c.body_b, kOther);
   }
-  const std::vector<char>& overlapping = scratch.overlapping;
-  for (std::size_t r = 0; r < m.rod_count; ++r)
-    if (overlapping[r] && mark[r] == 0) {
-      mark[r] = kPlatesOnly;
-      marked.push_back(int(r));
-    }
   const SoftLaw law = soft_law(m);
   double deepest = 0;
   bool any = false;
   for (const int r : marked) {
-    if (mark[std::size_t(r)] != kPlatesOnly) {
+    if (mark[std::size_t(r)] & kOther) {
       // The impulse solver and the projection take its contacts.
-      s.work.soft_plate_fallbacks +=
-          (mark[std::size_t(r)] & kPlatesOnly) || overlapping[std::size_t(r)];
+      s.work.soft_plate_fallbacks += (mark[std::size_t(r)] & (kPlatesOnly | kGoingOn)) != 0;
       continue;
     }
     deepest = std::max(deepest, redo_step(m, s, std::size_t(r), law, scratch.touches));
@@ -258,7 +258,7 @@ double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>&
   if (any) {
     scratch.kept.clear();
     for (const Contact& c : contacts)
-      if (!is_rod(m, c.body_a) || mark[std::size_t(c.body_a)] != kPlatesOnly)
+      if (!is_rod(m, c.body_a) || (mark[std::size_t(c.body_a)] & kOther))
         scratch.kept.push_back(c);
     contacts.swap(scratch.kept);
     order_contacts(m, contacts, order, contact_scratch);
@@ -267,9 +267,10 @@ double solve_soft_plate_contacts(const Model& m, State& s, std::vector<Contact>&
 }
 
 void finish_soft_plate_contacts(const Model& m, const State& s, SoftPlateScratch& scratch) {
+  scratch.going_on.clear();
   for (const int r : scratch.marked) {
-    scratch.overlapping[std::size_t(r)] =
-        overlapping_plates(m, rod_motion(s, std::size_t(r)), s.time).any();
+    if (overlapping_plates(m, rod_motion(s, std::size_t(r)), s.time).any())
+      scratch.going_on.push_back(r);
     scratch.mark[std::size_t(r)] = 0;
   }
   scratch.marked.clear();

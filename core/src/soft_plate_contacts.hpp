@@ -51,7 +51,7 @@ namespace rodbead {
 inline constexpr double kDeepOverlapSpeed = 1000; // mm/s, 20 times the plate's peak speed
 
 struct SoftPlateScratch {
-  std::vector<char> overlapping;  // per rod: it ended the last step overlapping a plate
+  std::vector<int> going_on;      // the rods that ended the last step overlapping a plate
   std::vector<std::uint8_t> mark; // per rod this step (soft_plate_contacts.cpp)
   std::vector<int> marked;
   std::vector<Contact> kept;
@@ -66,12 +66,12 @@ struct SoftPlateScratch {
     double diameter; // mm
   };
   std::vector<Touch> touches;
-  bool stale = true; // `overlapping` to be measured from the state (start, or changed outside)
+  bool stale = true; // `going_on` to be measured from the state (start, or changed outside)
 };
 
 // The rods that ended the last step overlapping a plate (measured afresh when scratch.stale).
-const std::vector<char>& rods_overlapping_plates(const Model& model, const State& state,
-                                                 SoftPlateScratch& scratch);
+const std::vector<int>& rods_overlapping_plates(const Model& model, const State& state,
+                                                SoftPlateScratch& scratch);
 
 // After the step's impulses and projection: which of the rods that had contacts this step end it
 // overlapping a plate (a function of the state alone, so a run resumed from a checkpoint, which
@@ -86,10 +86,5 @@ void finish_soft_plate_contacts(const Model& model, const State& state, SoftPlat
 double solve_soft_plate_contacts(const Model& model, State& state, std::vector<Contact>& contacts,
                                  ContactOrder& order, ContactScratch& contact_scratch,
                                  SoftPlateScratch& scratch);
-
-// After the step's impulses and projection: which of the rods that had contacts this step end it
-// overlapping a plate (a function of the state alone, so a run resumed from a checkpoint, which
-// measures it afresh, continues bitwise).
-void finish_soft_plate_contacts(const Model& model, const State& state, SoftPlateScratch& scratch);
 
 } // namespace rodbead

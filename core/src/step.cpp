@@ -19,7 +19,6 @@
 //   9. reschedule       the schedules of the bodies that took part in a contact take the change
 // A stage that the scene does not need costs nothing: no beads, no bead loops; no lid, no lid
 // pass; eps = 0, no random numbers; no lateral wall, no wall pass.
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -131,9 +130,8 @@ void collect_touched(const Model& m, State& s, Workspace& ws) {
     touch(m, s, ws, c.body_b);
   }
   if (m.rod_plate_contact == RodPlateContact::soft)
-    for (std::size_t r = 0; r < m.rod_count; ++r)
-      if (ws.soft_plates.overlapping[r])
-        touch(m, s, ws, int(r));
+    for (const int r : ws.soft_plates.going_on)
+      touch(m, s, ws, r);
 }
 
 // Stage 9: the touched bodies' velocities and poses changed: their pairs' last tests are carried
@@ -306,11 +304,7 @@ void Simulator::step() {
   // Soft rod-plate contact: which rods start the step overlapping a plate (from the state when
   // it is new; otherwise kept from the last step's solve).
   const bool soft = m.rod_plate_contact == RodPlateContact::soft && m.rod_count;
-  bool soft_going_on = false;
-  if (soft) {
-    const std::vector<char>& overlapping = rods_overlapping_plates(m, s, ws.soft_plates);
-    soft_going_on = std::find(overlapping.begin(), overlapping.end(), 1) != overlapping.end();
-  }
+  const bool soft_going_on = soft && !rods_overlapping_plates(m, s, ws.soft_plates).empty();
   {
     StageTimer t(times_.free_flight, timed);
     fly(m, s, ws);
