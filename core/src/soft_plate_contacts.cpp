@@ -54,11 +54,37 @@ Overlapping overlapping_plates(const Model& m, const RodMotion& rod, double t) {
 
 using PlateTouch = SoftPlateScratch::Touch;
 
+// A rod's inverse inertia tensor in the world frame, I^-1 = I_perp^-1 (1 - a a^T) + I_axis^-1 a a^T
+// (a symmetric top), applied without forming the matrix: the kicks need it several times per
+// touching sphere and sub-step.
+struct RodInverseInertia {
+  RodInverseInertia(const Model& m, const Vec3& axis_)
+      : axis(axis_), perp(m.rod.inverse_inertia_perp),
+        difference(m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) {}
+  Vec3 operator*(const Vec3& x) const { return perp * x + (difference * axis.dot(x)) * axis; }
+  double quadratic(const Vec3& x) const { // x . I^-1 x
+    const double along = axis.dot(x);
+    return perp * x.squaredNorm() + difference * along * along;
+  }
+  Vec3 axis;
+  double perp, difference;
+};
+
+// The base's height and vertical velocity at time t from one sincos (the lid moves with it).
+struct PlateMotion {
+  PlateMotion(const Model& m, double t) {
+    double sine, cosine;
+    ::sincos(m.omega() * t, &sine, &cosine);
+    height = m.amplitude * cosine + m.amplitude;
+    velocity = -m.amplitude * m.omega() * sine;
+  }
+  double height, velocity;
+};
+
 // The rod's spheres pressed into a plate at time t, or close enough to reach it within `reach`
 // seconds (the kick's window: its overlap is integrated over the window, kick below).
-void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, double t,
-            double reach, const SoftLaw& law, std::vector<PlateTouch>& out) {
-  const double base_z = m.base_height(t);
+void gather(const Model& m, const RodMotion& rod, const RodInverseInertia& inverse_inertia,
+            double base_z, double reach, const SoftLaw& law, std::vector<PlateTouch>& out) {
   // The fastest a sphere's gap can close: the rod's vertical speed, its spin times its reach to
   // a contact point, the plate's peak speed.
   const double closing =
@@ -74,7 +100,7 @@ void gather(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia, d
       const double side = plate == 0 ? 1.0 : -1.0, radius = m.rod.radius[k];
       const Vec3 lever = m.rod.offset[k] * rod.axis - Vec3(0, 0, side * radius);
       const Vec3 arm = lever.cross(Vec3(0, 0, side));
-      const double mass = 1 / (1 / m.rod.mass + arm.dot(inverse_inertia * arm));
+      const double mass = 1 / (1 / m.rod.mass + inverse_inertia.quadratic(arm));
       out.push_back(
           {plate, side, -gap, lever, 2 * law.zeta * std::sqrt(law.stiffness * mass), 2 * radius});
     }
@@ -94,14 +120,17 @@ struct PlateForces {
   double onset_speed[2] = {0, 0};
 };
 
-PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inverse_inertia,
+PlateForces plate_forces(const Model& m, const RodMotion& rod,
+                         const RodInverseInertia& inverse_inertia,
                          const std::vector<PlateTouch>& touches, double plate_v, double lo,
                          double hi, double h, const SoftLaw& law) {
   PlateForces out;
   // Sticking: each touching sphere's friction stops at most its share of its slip in one
   // sub-step, so that together they never reverse it.
-  const double stop_time = h * double(std::max<std::size_t>(touches.size(), 1));
-  const double window = hi - lo;
+  // (Reciprocals taken once: the divisions, in series with each sphere's square root, were most
+  // of a kick's time.)
+  const double per_stop_time = 1 / (h * double(std::max<std::size_t>(touches.size(), 1)));
+  const double per_window = 1 / (hi - lo), per_mass = 1 / m.rod.mass;
   for (const PlateTouch& c : touches) {
     const Vec3 point_v = rod.velocity + rod.angular_velocity.cross(c.lever);
     const double approach = -c.side * (point_v.z() - plate_v); // delta'
@@ -115,19 +144,19 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inver
       continue;
     if (!(b > a))
       continue;
-    const double share = (b - a) / window;
+    const double share = (b - a) * per_window;
     const double normal =
         (law.stiffness * (c.overlap * (b - a) + approach * 0.5 * (b * b - a * a)) +
-         c.damping * approach * (b - a)) /
-        window;
+         c.damping * approach * (b - a)) *
+        per_window;
     Vec3 f(0, 0, c.side * normal);
     const Vec3 slip(point_v.x(), point_v.y(), 0);
     const double slip_speed = slip.norm();
     if (slip_speed > 0) {
-      const Vec3 along = slip / slip_speed, slip_arm = c.lever.cross(along);
-      const double slip_mass = 1 / (1 / m.rod.mass + slip_arm.dot(inverse_inertia * slip_arm));
+      const Vec3 along = slip * (1 / slip_speed), slip_arm = c.lever.cross(along);
+      const double slip_mass = 1 / (per_mass + inverse_inertia.quadratic(slip_arm));
       f -= std::min(m.rod_plate.mu * std::max(normal, 0.0),
-                    share * slip_mass * slip_speed / stop_time) *
+                    share * slip_mass * slip_speed * per_stop_time) *
            along;
     }
     out.force += f;
@@ -152,13 +181,14 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod, const Mat3& inver
 double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double lo, double hi,
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {
-  const Mat3 inverse_inertia = rod_inverse_inertia(m, rod.axis);
-  gather(m, rod, inverse_inertia, t, std::max(-lo, hi), law, touches);
+  const RodInverseInertia inverse_inertia{m, rod.axis};
+  const PlateMotion plate(m, t);
+  gather(m, rod, inverse_inertia, plate.height, std::max(-lo, hi), law, touches);
   if (touches.empty()) {
     touching[0] = touching[1] = false;
     return 0;
   }
-  const double plate_v = m.base_velocity(t), h = hi - lo;
+  const double plate_v = plate.velocity, h = hi - lo;
   PlateForces f = plate_forces(m, rod, inverse_inertia, touches, plate_v, lo, hi, h_sub, law);
   for (int pass = 0; pass < kPredictorPasses && predict > 0; ++pass) {
     RodMotion predicted = rod;
