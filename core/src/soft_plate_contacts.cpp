@@ -120,37 +120,57 @@ struct PlateForces {
   double onset_speed[2] = {0, 0};
 };
 
+// The part [a, b] of the window [lo, hi] in which touch c's linearly extrapolated overlap is
+// positive, at the rod's velocities (the plates moving at plate_v); false where there is none.
+struct ContactWindow {
+  Vec3 point_velocity;
+  double approach; // delta' (mm/s)
+  double a, b;
+};
+bool contact_window(const RodMotion& rod, const PlateTouch& c, double plate_v, double lo, double hi,
+                    ContactWindow& w) {
+  w.point_velocity = rod.velocity + rod.angular_velocity.cross(c.lever);
+  w.approach = -c.side * (w.point_velocity.z() - plate_v);
+  w.a = lo, w.b = hi;
+  if (w.approach > 0)
+    w.a = std::max(lo, -c.overlap / w.approach);
+  else if (w.approach < 0)
+    w.b = std::min(hi, -c.overlap / w.approach);
+  else if (!(c.overlap > 0))
+    return false;
+  return w.b > w.a;
+}
+
 PlateForces plate_forces(const Model& m, const RodMotion& rod,
                          const RodInverseInertia& inverse_inertia,
                          const std::vector<PlateTouch>& touches, double plate_v, double lo,
                          double hi, double h, const SoftLaw& law) {
   PlateForces out;
-  // Sticking: each touching sphere's friction stops at most its share of its slip in one
-  // sub-step, so that together they never reverse it.
+  ContactWindow w;
+  // Sticking: each sphere in contact within the window stops at most its share of its slip in
+  // one sub-step, so that together they never reverse it (the gathered spheres that stay clear
+  // of the plate in this window have no share).
+  std::size_t in_contact = touches.size();
+  if (in_contact > 1) {
+    in_contact = 0;
+    for (const PlateTouch& c : touches)
+      in_contact += contact_window(rod, c, plate_v, lo, hi, w);
+  }
   // (Reciprocals taken once: the divisions, in series with each sphere's square root, were most
   // of a kick's time.)
-  const double per_stop_time = 1 / (h * double(std::max<std::size_t>(touches.size(), 1)));
+  const double per_stop_time = 1 / (h * double(std::max<std::size_t>(in_contact, 1)));
   const double per_window = 1 / (hi - lo), per_mass = 1 / m.rod.mass;
   for (const PlateTouch& c : touches) {
-    const Vec3 point_v = rod.velocity + rod.angular_velocity.cross(c.lever);
-    const double approach = -c.side * (point_v.z() - plate_v); // delta'
-    // The part [a, b] of the window in which delta(tau) > 0.
-    double a = lo, b = hi;
-    if (approach > 0)
-      a = std::max(lo, -c.overlap / approach);
-    else if (approach < 0)
-      b = std::min(hi, -c.overlap / approach);
-    else if (!(c.overlap > 0))
+    if (!contact_window(rod, c, plate_v, lo, hi, w))
       continue;
-    if (!(b > a))
-      continue;
+    const double a = w.a, b = w.b, approach = w.approach;
     const double share = (b - a) * per_window;
     const double normal =
         (law.stiffness * (c.overlap * (b - a) + approach * 0.5 * (b * b - a * a)) +
          c.damping * approach * (b - a)) *
         per_window;
     Vec3 f(0, 0, c.side * normal);
-    const Vec3 slip(point_v.x(), point_v.y(), 0);
+    const Vec3 slip(w.point_velocity.x(), w.point_velocity.y(), 0);
     const double slip_speed = slip.norm();
     if (slip_speed > 0) {
       const Vec3 along = slip * (1 / slip_speed), slip_arm = c.lever.cross(along);

@@ -22,8 +22,9 @@
 // (solver.rod_plate_contact_time; T exactly for a contact through the centre of mass); e = 0
 // is the critically damped limit (zeta = 1). Friction, Coulomb's regularised over a sub-step h:
 //     F_t = -min(mu max(F_n, 0), m_t |v_t| / (N h)) v_t / |v_t|,
-// m_t the contact's effective mass along its slip v_t, N the rod's touching spheres: each stops
-// at most its share of its slip in one sub-step, so that together they never reverse it.
+// m_t the contact's effective mass along its slip v_t, N the rod's spheres in contact with a
+// plate within the kick's window: each stops at most its share of its slip in one sub-step, so
+// that together they never reverse it.
 //
 // Which rods. At every step, each rod whose contacts are all with the plates, or that ended the
 // last step overlapping a plate (its contact goes on), has its step redone from its start: flown
