@@ -33,6 +33,22 @@ inline Mat3 rod_inverse_inertia(const Model& m, const Vec3& axis) {
          (m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) * axis * axis.transpose();
 }
 
+// The same inverse inertia applied without forming the matrix, for kernels that apply it several
+// times per sphere (soft_plate_contacts.cpp); its products may differ from the matrix's in the
+// last bit.
+struct RodInverseInertia {
+  RodInverseInertia(const Model& m, const Vec3& axis_)
+      : axis(axis_), perp(m.rod.inverse_inertia_perp),
+        difference(m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) {}
+  Vec3 operator*(const Vec3& x) const { return perp * x + (difference * axis.dot(x)) * axis; }
+  double quadratic(const Vec3& x) const { // x . I^-1 x
+    const double along = axis.dot(x);
+    return perp * x.squaredNorm() + difference * along * along;
+  }
+  Vec3 axis;
+  double perp, difference;
+};
+
 // Angular momentum of a rod (a symmetric top) with axis a spinning at w, about its centre:
 // L = I_perp w + (I_axis - I_perp) (w . a) a.
 inline Vec3 rod_angular_momentum(double inertia_perp, double inertia_axis, const Vec3& w,

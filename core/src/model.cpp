@@ -20,6 +20,12 @@ double Model::base_velocity(double t) const {
   return -amplitude * omega() * std::sin(omega() * t);
 }
 
+Model::PlateMotion Model::base_motion(double t) const {
+  double sine, cosine;
+  ::sincos(omega() * t, &sine, &cosine);
+  return {amplitude * cosine + amplitude, -amplitude * omega() * sine};
+}
+
 double Model::max_sphere_radius() const {
   double r = bead_count ? bead_radius : 0;
   if (rod_count)

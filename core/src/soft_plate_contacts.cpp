@@ -54,35 +54,8 @@ Overlapping overlapping_plates(const Model& m, const RodMotion& rod, double t) {
 
 using PlateTouch = SoftPlateScratch::Touch;
 
-// A rod's inverse inertia tensor in the world frame, I^-1 = I_perp^-1 (1 - a a^T) + I_axis^-1 a a^T
-// (a symmetric top), applied without forming the matrix: the kicks need it several times per
-// touching sphere and sub-step.
-struct RodInverseInertia {
-  RodInverseInertia(const Model& m, const Vec3& axis_)
-      : axis(axis_), perp(m.rod.inverse_inertia_perp),
-        difference(m.rod.inverse_inertia_axis - m.rod.inverse_inertia_perp) {}
-  Vec3 operator*(const Vec3& x) const { return perp * x + (difference * axis.dot(x)) * axis; }
-  double quadratic(const Vec3& x) const { // x . I^-1 x
-    const double along = axis.dot(x);
-    return perp * x.squaredNorm() + difference * along * along;
-  }
-  Vec3 axis;
-  double perp, difference;
-};
-
-// The base's height and vertical velocity at time t from one sincos (the lid moves with it).
-struct PlateMotion {
-  PlateMotion(const Model& m, double t) {
-    double sine, cosine;
-    ::sincos(m.omega() * t, &sine, &cosine);
-    height = m.amplitude * cosine + m.amplitude;
-    velocity = -m.amplitude * m.omega() * sine;
-  }
-  double height, velocity;
-};
-
-// The rod's spheres pressed into a plate at time t, or close enough to reach it within `reach`
-// seconds (the kick's window: its overlap is integrated over the window, kick below).
+// The rod's spheres pressed into the base at base_z or the lid, or close enough to reach one within
+// `reach` seconds (the kick's window: its overlap is integrated over the window, kick below).
 void gather(const Model& m, const RodMotion& rod, const RodInverseInertia& inverse_inertia,
             double base_z, double reach, const SoftLaw& law, std::vector<PlateTouch>& out) {
   // The fastest a sphere's gap can close: the rod's vertical speed, its spin times its reach to
@@ -202,7 +175,7 @@ double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, d
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {
   const RodInverseInertia inverse_inertia{m, rod.axis};
-  const PlateMotion plate(m, t);
+  const Model::PlateMotion plate = m.base_motion(t);
   gather(m, rod, inverse_inertia, plate.height, std::max(-lo, hi), law, touches);
   if (touches.empty()) {
     touching[0] = touching[1] = false;

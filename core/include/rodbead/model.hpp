@@ -98,6 +98,12 @@ struct Model {
   double gamma() const; // a0 omega^2 / g
   double base_height(double t) const;
   double base_velocity(double t) const;
+  // Both at once from one sincos (the soft rod-plate contact's sub-steps need both at every
+  // kick); the values may differ from the two above in the last bit.
+  struct PlateMotion {
+    double height, velocity;
+  };
+  PlateMotion base_motion(double t) const;
   double max_sphere_radius() const;
 };
 
