@@ -310,6 +310,16 @@ const std::vector<Key>& schema() {
        {},
        "1",
        "with rod_plate_contact = soft: sub-steps per contact time, at least"},
+      {"/solver/rod_plate_contact_passes",
+       Kind::integer,
+       1,
+       0,
+       10,
+       false,
+       {},
+       "1",
+       "with rod_plate_contact = soft: predictor passes for the velocity-dependent forces at "
+       "each sub-step (docs/physics.md)"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;
@@ -568,6 +578,7 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
                             : RodPlateContact::impulse;
   m.rod_plate_contact_time = num(scene, "/solver/rod_plate_contact_time");
   m.rod_plate_contact_substeps = scene.at("solver").at("rod_plate_contact_substeps").get<int>();
+  m.rod_plate_contact_passes = scene.at("solver").at("rod_plate_contact_passes").get<int>();
   // A soft contact shorter than a step could begin and end between the steps' ends, where the
   // narrow phase looks; an eccentric contact lasts about sqrt(m_k / M) T, down to 0.65 T for the
   // paper's rod, so T must be at least 2 dt.

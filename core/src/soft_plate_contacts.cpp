@@ -15,7 +15,6 @@ namespace {
 // deep overlap) and for a contact going on from the last step; a rod without the second is
 // solved soft.
 constexpr std::uint8_t kPlatesOnly = 1, kOther = 2, kGoingOn = 4;
-constexpr int kPredictorPasses = 1;
 
 // The spring constant and damping ratio of the law (soft_plate_contacts.hpp), and what bounds how
 // fast a sphere's gap can close: the farthest contact point from the centre of mass and the
@@ -164,13 +163,14 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod,
 // A kick of the rod by its contact forces at time t over `h`. The forces depend on the velocities,
 // which the leapfrog knows half a sub-step early: they are taken at the velocities predicted for
 // t (`predict`: the time since the velocities' own, h / 2 within the step, 0 at its start), by
-// kPredictorPasses fixed-point passes, each closer by the factor c_k h / (2 m_k) ~ 0.01 at 200
-// sub-steps per contact time, so that the damping does not lag (with the lag a lone contact's
-// restitution was 1 % off at 50 sub-steps; one pass leaves the lone rod's speed as three did,
-// 10.79 +- 0.12 against 10.96 +- 0.13 mm/s, and the rods alone 30 % cheaper). `touching` holds,
-// per plate (base, lid), whether a sphere of the rod touched it at the previous kick; a plate
-// newly touched gives the rod its noise kick. Returns the deepest overlap over its sphere's
-// diameter.
+// solver.rod_plate_contact_passes fixed-point passes (default 1). At the default 200 sub-steps
+// per contact time one pass leaves the lone rod's speed as three do (10.48 +- 0.13 against
+// 10.51 +- 0.11 mm/s). At 50 the strongly damped contact (e = 0.1) needs two: the lone rod reads
+// 9.61, 10.60, 10.79 and 10.75 (+- 0.11-0.15) mm/s after 1, 2, 3 and 5 passes against 10.46 at
+// 800 sub-steps, while at e = 0.3 and 0.5 one pass at 50 meets 800 within 0.04 %
+// (docs/ACCURACY.md (iv j)). `touching` holds, per plate (base, lid), whether a sphere of the
+// rod touched it at the previous kick; a plate newly touched gives the rod its noise kick.
+// Returns the deepest overlap over its sphere's diameter.
 double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double lo, double hi,
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {
@@ -183,7 +183,7 @@ double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, d
   }
   const double plate_v = plate.velocity, h = hi - lo;
   PlateForces f = plate_forces(m, rod, inverse_inertia, touches, plate_v, lo, hi, h_sub, law);
-  for (int pass = 0; pass < kPredictorPasses && predict > 0; ++pass) {
+  for (int pass = 0; pass < m.rod_plate_contact_passes && predict > 0; ++pass) {
     RodMotion predicted = rod;
     predicted.velocity += f.force * (predict / m.rod.mass);
     predicted.angular_velocity += inverse_inertia * f.torque * predict;
