@@ -163,14 +163,13 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod,
 // A kick of the rod by its contact forces at time t over `h`. The forces depend on the velocities,
 // which the leapfrog knows half a sub-step early: they are taken at the velocities predicted for
 // t (`predict`: the time since the velocities' own, h / 2 within the step, 0 at its start), by
-// solver.rod_plate_contact_passes fixed-point passes (default 1). At the default 200 sub-steps
-// per contact time one pass leaves the lone rod's speed as three do (10.48 +- 0.13 against
-// 10.51 +- 0.11 mm/s). At 50 the strongly damped contact (e = 0.1) needs two: the lone rod reads
-// 9.61, 10.60, 10.79 and 10.75 (+- 0.11-0.15) mm/s after 1, 2, 3 and 5 passes against 10.46 at
-// 800 sub-steps, while at e = 0.3 and 0.5 one pass at 50 meets 800 within 0.04 %
-// (docs/ACCURACY.md (iv j)). `touching` holds, per plate (base, lid), whether a sphere of the
-// rod touched it at the previous kick; a plate newly touched gives the rod its noise kick.
-// Returns the deepest overlap over its sphere's diameter.
+// solver.rod_plate_contact_passes fixed-point passes. The strongly damped contact (the rod-plate
+// e = 0.1) needs two at 50 sub-steps per contact time: the lone rod reads 9.61, 10.60, 10.79 and
+// 10.75 (+- 0.11-0.15) mm/s after 1, 2, 3 and 5 passes, against 10.46 and 10.67 at 800 sub-steps
+// with 1 and 2; at e = 0.3 and 0.5 one pass at 50 meets 800 within 0.04 %; at 200 sub-steps one
+// pass reads 10.48, two 10.60 (docs/ACCURACY.md (iv j)). `touching` holds, per plate (base,
+// lid), whether a sphere of the rod touched it at the previous kick; a plate newly touched gives
+// the rod its noise kick. Returns the deepest overlap over its sphere's diameter.
 double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double lo, double hi,
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {

@@ -29,10 +29,12 @@
 // Which rods. At every step, each rod whose contacts are all with the plates, or that ended the
 // last step overlapping a plate (its contact goes on), has its step redone from its start: flown
 // back (free flight is exact), then leapfrog sub-steps (kick h/2, fly h, kick h, ..., kick h/2)
-// of at most T / n (solver.rod_plate_contact_substeps n = 200: the lone rod's speed within 2 % of n
-// = 800, docs/ACCURACY.md (iv j)), each kick's force integrated over the part of its window in
-// which the sphere's linearly extrapolated overlap is positive, at the velocities predicted for
-// the kick (kick and plate_forces in soft_plate_contacts.cpp). Its plate contacts
+// of at most T / n (solver.rod_plate_contact_substeps n = 50), each kick's force integrated over
+// the part of its window in which the sphere's linearly extrapolated overlap is positive, at the
+// velocities predicted for the kick by solver.rod_plate_contact_passes = 2 fixed-point passes
+// (kick and plate_forces in soft_plate_contacts.cpp; with these defaults the lone rod's speed is
+// within 1 % of n = 800's, and many rods behave as at n = 200 with one pass, for 40-60 % of its
+// cost: docs/ACCURACY.md (iv j)). Its plate contacts
 // are then taken out of the step's contact list: neither the impulse solver nor the overlap
 // projection sees them (the overlap, ~1e-3 of a diameter, is the contact's own). A rod that also
 // touches a bead, a rod or a side wall has its plate contacts solved as impulses with the rest of
