@@ -15,7 +15,8 @@
 # late_long_fine_more late_probe_rod_rod_mu0 late_probe_rod_rod_e0 late_variants kick
 # kick_transitions late_long_e067 window_lone window_rods soft_lone soft_lone_long_contact
 # soft_rods soft_kicks
-# soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 flock_solver tau tau_dt
+# soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 soft_passes soft_kicks_n50
+# soft_cheap flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
@@ -315,7 +316,8 @@ for section in "${sections[@]}"; do
           --block 1 --set beads.area_fraction=0 --set solver.rod_plate_window=$tau; done; done ;;
     soft_lone)  # (iv j): the lone rod without noise, 16 starts, 2 s, with the soft rod-plate
       # contact: contact time and sub-steps per contact time at 2.5 us, then the step (~6 CPU min)
-      soft=(--set noise.eps=0 --set solver.rod_plate_contact=soft)
+      # (one predictor pass, the default when these ran; 200 sub-steps the default then)
+      soft=(--set noise.eps=0 --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_passes=1)
       for n in 50 200 800; do for T in 5e-6 1e-5 2e-5 5e-5; do
         run soft_lone rod --dt 2.5e-6 --seeds 1:16 --seconds 2 --transient 0.2 "${soft[@]}" \
           --set solver.rod_plate_contact_time=$T --set solver.rod_plate_contact_substeps=$n; done; done
@@ -327,13 +329,16 @@ for section in "${sections[@]}"; do
       for T in 7.5e-5 1e-4 2e-4; do
         run soft_lone_long_contact rod --dt 2.5e-6 --seeds 1:16 --seconds 2 --transient 0.2 \
           --set noise.eps=0 --set solver.rod_plate_contact=soft \
+          --set solver.rod_plate_contact_substeps=200 --set solver.rod_plate_contact_passes=1 \
           --set solver.rod_plate_contact_time=$T; done ;;
     soft_rods)  # (iv j): late_long's rods alone over 12 s with the soft rod-plate contact (20 us):
       # seeds 1-2 at 2.5 us with 50 sub-steps per contact time, seed 1 with 200, at 0.625 us, and
       # without noise (~35 CPU min)
       # (50 sub-steps per contact time was the default when these ran, 2026-12-24 02:53-03:11 UTC)
+      # (three predictor passes, as until 59cf00b)
       sr() { run soft_rods flock --independent --seconds 12 --transient 0 --block 1 \
-        --set beads.area_fraction=0 --set solver.rod_plate_contact=soft "$@"; }
+        --set beads.area_fraction=0 --set solver.rod_plate_contact=soft \
+        --set solver.rod_plate_contact_passes=3 "$@"; }
       n50=(--set solver.rod_plate_contact_substeps=50)
       sr --dt 2.5e-6 --seeds 1:1 "${n50[@]}"
       sr --dt 2.5e-6 --seeds 2:2 "${n50[@]}"
@@ -345,30 +350,63 @@ for section in "${sections[@]}"; do
       for kick in "tilt 20" "vz 20" "roll 50" "yaw 20" "side 20"; do
         run soft_kicks kick --seeds 1:16 --kicks 30 --transient 0.3 --kick-shift 4e-4 \
           --set noise.eps=0 --dt 2.5e-6 --kick-type ${kick% *} --kick ${kick#* } \
-          --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=200; done ;;
+          --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=200 \
+          --set solver.rod_plate_contact_passes=1; done ;;
     soft_mixture)  # (iv j): the flock's mixture (Phi_r = 0.11, Phi_b = 0.60, L = 14) over 8 s from
-      # a random start, seed 1, impulses and soft rod-plate contact (50 sub-steps per contact time),
-      # at 2.5 us (~6 CPU min)
+      # a random start, seed 1, impulses and soft rod-plate contact (50 sub-steps per contact time,
+      # one predictor pass), at 2.5 us (~6 CPU min)
       for contact in impulse soft; do
         run soft_mixture flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
           --block 1 --set solver.rod_plate_contact=$contact \
-          --set solver.rod_plate_contact_substeps=50; done ;;
-    soft_long)  # (iv j): at the default 200 sub-steps per contact time, late_long's rods alone over
-      # 32 s (seed 1) and the mixture over 8 s (seed 1), 2.5 us (~22 CPU min)
+          --set solver.rod_plate_contact_substeps=50 --set solver.rod_plate_contact_passes=1; done ;;
+    soft_long)  # (iv j): at 200 sub-steps per contact time and one predictor pass (the defaults until
+      # bce2665), late_long's rods alone over 32 s (seed 1) and the mixture over 8 s (seed 1),
+      # 2.5 us (~22 CPU min)
+      n200=(--set solver.rod_plate_contact_substeps=200 --set solver.rod_plate_contact_passes=1)
       run soft_long flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
-        --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft
+        --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft "${n200[@]}"
       run soft_long flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
-        --block 1 --set solver.rod_plate_contact=soft ;;
+        --block 1 --set solver.rod_plate_contact=soft "${n200[@]}" ;;
     soft_long_seed2)  # (iv j): soft_long's rods alone over 32 s, seed 2 (~13 CPU min)
       run soft_long_seed2 flock --independent --dt 2.5e-6 --seeds 2:2 --seconds 32 --transient 0 \
-        --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft ;;
+        --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft \
+        --set solver.rod_plate_contact_substeps=200 --set solver.rod_plate_contact_passes=1 ;;
     soft_order_seed2)  # (iv j): soft_order at seed 2 (~12 CPU min)
       run soft_order_seed2 flock --independent --dt 2.5e-6 --seeds 2:2 --seconds 32 --transient 0 \
-        --block 2 --set box.L=10 --set initial.type=aligned --set solver.rod_plate_contact=soft ;;
+        --block 2 --set box.L=10 --set initial.type=aligned --set solver.rod_plate_contact=soft \
+        --set solver.rod_plate_contact_substeps=200 --set solver.rod_plate_contact_passes=1 ;;
     soft_order)  # (iv j): late_order's flock from the aligned start (L = 10, 32 s), seed 1 at 2.5
-      # us, with the soft rod-plate contact (default 200 sub-steps per contact time; ~12 CPU min)
+      # us, with the soft rod-plate contact (200 sub-steps per contact time, one pass; ~12 CPU min)
       run soft_order flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
-        --block 2 --set box.L=10 --set initial.type=aligned --set solver.rod_plate_contact=soft ;;
+        --block 2 --set box.L=10 --set initial.type=aligned --set solver.rod_plate_contact=soft \
+        --set solver.rod_plate_contact_substeps=200 --set solver.rod_plate_contact_passes=1 ;;
+    soft_passes)  # (iv j): the lone rod (soft_lone's protocol, T = 20 us) at 50, 200 and 800
+      # sub-steps per contact time with 1-5 predictor passes, and at e = 0.3 and 0.5 (~4 CPU min)
+      soft=(--dt 2.5e-6 --seeds 1:16 --seconds 2 --transient 0.2 --set noise.eps=0
+        --set solver.rod_plate_contact=soft)
+      for np in "50 1" "50 2" "50 3" "50 5" "200 1" "200 2" "200 3" "800 1" "800 2"; do
+        run soft_passes rod "${soft[@]}" --set solver.rod_plate_contact_substeps=${np% *} \
+          --set solver.rod_plate_contact_passes=${np#* }; done
+      for e in 0.3 0.5; do for n in 50 800; do
+        run soft_passes rod "${soft[@]}" --set materials.rod_plate.e=$e \
+          --set solver.rod_plate_contact_substeps=$n --set solver.rod_plate_contact_passes=1
+      done; done ;;
+    soft_kicks_n50)  # (iv j): soft_kicks at 50 sub-steps per contact time and two passes (~1 CPU min)
+      for kick in "tilt 20" "vz 20" "roll 50" "yaw 20" "side 20"; do
+        run soft_kicks_n50 kick --seeds 1:16 --kicks 30 --transient 0.3 --kick-shift 4e-4 \
+          --set noise.eps=0 --dt 2.5e-6 --kick-type ${kick% *} --kick ${kick#* } \
+          --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50 \
+          --set solver.rod_plate_contact_passes=2; done ;;
+    soft_cheap)  # (iv j): soft_long's and soft_order's runs at 50 sub-steps per contact time and two
+      # predictor passes, the soft defaults since bce2665 (~13 CPU min)
+      cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
+        --set solver.rod_plate_contact_passes=2)
+      run soft_cheap flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
+        --block 1 --set beads.area_fraction=0 "${cheap[@]}"
+      run soft_cheap flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
+        --block 1 "${cheap[@]}"
+      run soft_cheap flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
+        --block 2 --set box.L=10 --set initial.type=aligned "${cheap[@]}" ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \
         --variant solver.max_sweeps=50 \

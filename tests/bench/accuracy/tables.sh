@@ -443,14 +443,17 @@ rods_variant_table() {
 [[ ! -s $d/soft_lone.jsonl ]] || lone_variant_table "(iv j) The lone rod with the soft rod-plate contact" "$d/soft_lone.jsonl"
 [[ ! -s $d/soft_lone_long_contact.jsonl ]] ||
   lone_variant_table "(iv j) The lone rod with longer soft contacts" "$d/soft_lone_long_contact.jsonl"
-for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2; do
+[[ ! -s $d/soft_passes.jsonl ]] ||
+  lone_variant_table "(iv j) The lone rod with the soft contact: sub-steps and predictor passes" "$d/soft_passes.jsonl"
+for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2 soft_cheap; do
   [[ ! -s $d/$section.jsonl ]] || rods_variant_table "(iv j) Many rods with the soft rod-plate contact ($section)" "$d/$section.jsonl"
 done
-if [[ -s $d/soft_kicks.jsonl ]]; then
+for section in soft_kicks soft_kicks_n50; do
+  [[ -s $d/$section.jsonl ]] || continue
   echo
-  echo "### (iv j) The lone rod knocked, with the soft rod-plate contact"
+  echo "### (iv j) The lone rod knocked, with the soft rod-plate contact ($section)"
   echo
   echo "| kick | dt (us) | head -> tail | tail -> head | CPU s |"
   echo "|---|---|---|---|---|"
-  jq -r '"| \(.kick_type) \(.kick) | \(.dt*1e6) | \(.head_to_tail) / \(.kicks_from_head_first) | \(.tail_to_head) / \(.kicks_from_tail_first) | \(.cpu_s|round) |"' "$d/soft_kicks.jsonl"
-fi
+  jq -r '"| \(.kick_type) \(.kick) | \(.dt*1e6) | \(.head_to_tail) / \(.kicks_from_head_first) | \(.tail_to_head) / \(.kicks_from_tail_first) | \(.cpu_s|round) |"' "$d/$section.jsonl"
+done
