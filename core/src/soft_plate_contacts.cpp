@@ -128,8 +128,8 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod,
     for (const PlateTouch& c : touches)
       in_contact += contact_window(rod, c, plate_v, lo, hi, w);
   }
-  // (Reciprocals taken once: the divisions, in series with each sphere's square root, were most
-  // of a kick's time.)
+  // (Reciprocals taken once per evaluation, not a division per sphere: with the kernel's other
+  // changes of 0ce67ad, 2 % of the soft flock's time.)
   const double per_stop_time = 1 / (h * double(std::max<std::size_t>(in_contact, 1)));
   const double per_window = 1 / (hi - lo), per_mass = 1 / m.rod.mass;
   for (const PlateTouch& c : touches) {
