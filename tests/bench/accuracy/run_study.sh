@@ -16,7 +16,7 @@
 # kick_transitions late_long_e067 window_lone window_rods soft_lone soft_lone_long_contact
 # soft_rods soft_kicks
 # soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 soft_passes soft_kicks_n50
-# soft_cheap flock_solver tau tau_dt
+# soft_cheap soft_cheap_seed2 flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
@@ -406,6 +406,13 @@ for section in "${sections[@]}"; do
       run soft_cheap flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
         --block 1 "${cheap[@]}"
       run soft_cheap flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
+        --block 2 --set box.L=10 --set initial.type=aligned "${cheap[@]}" ;;
+    soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
+      cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
+        --set solver.rod_plate_contact_passes=2)
+      run soft_cheap_seed2 flock --independent --dt 2.5e-6 --seeds 2:2 --seconds 32 --transient 0 \
+        --block 1 --set beads.area_fraction=0 "${cheap[@]}"
+      run soft_cheap_seed2 flock --independent --dt 2.5e-6 --seeds 2:2 --seconds 32 --transient 0 \
         --block 2 --set box.L=10 --set initial.type=aligned "${cheap[@]}" ;;
     flock_solver)  # solver knobs from one common state (0.3 s with the defaults), 0.3 s each
       run flock_solver flock --seconds 0.3 --transient 0.3 \

@@ -445,7 +445,7 @@ rods_variant_table() {
   lone_variant_table "(iv j) The lone rod with longer soft contacts" "$d/soft_lone_long_contact.jsonl"
 [[ ! -s $d/soft_passes.jsonl ]] ||
   lone_variant_table "(iv j) The lone rod with the soft contact: sub-steps and predictor passes" "$d/soft_passes.jsonl"
-for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2 soft_cheap; do
+for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2 soft_cheap soft_cheap_seed2; do
   [[ ! -s $d/$section.jsonl ]] || rods_variant_table "(iv j) Many rods with the soft rod-plate contact ($section)" "$d/$section.jsonl"
 done
 for section in soft_kicks soft_kicks_n50; do
