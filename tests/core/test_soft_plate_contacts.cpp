@@ -90,9 +90,9 @@ TEST(SoftPlateContacts, NearlyFlatLandingIsContinuousInTheTilt) {
   // default): 800 sub-steps per contact time 0.289, 0.376, 1.180, 9.156, 13.32; 3200: 0.288,
   // 0.376, 1.180, 9.155, 13.32; 200: 0.311, 0.395, 1.196, 9.166, 13.32; 100: 0.349, 0.415, 1.252,
   // 9.207, 13.32; the default 50: 0.792, 0.902, 1.589, 9.394, 13.33 (one pass: 800 0.286, ...,
-  // 13.320; 200 0.263, 0.345, 1.146, 9.128; 50 0.075, 0.233, 0.874, 8.750: the seven contacts
-  // together are damped so strongly that at 50 sub-steps the predictor's passes overshoot in
-  // turn). The error of n sub-steps per contact time is in docs/ACCURACY.md (iv j). Flat, the seven
+  // 13.320; 200 0.263, 0.345, 1.146, 9.128; 50 0.075, 0.233, 0.874, 8.750; at 50 the passes
+  // converge in alternation to 0.649 at tilt 0, the sub-steps' own error). The error of n
+  // sub-steps per contact time is in docs/ACCURACY.md (iv j). Flat, the seven
   // contacts act as one and are overdamped together (each has the damping that makes it alone
   // restitute e, so together they have sqrt(7) times a lone contact's damping ratio): the rod lands
   // nearly dead (0.8 mm/s back).
