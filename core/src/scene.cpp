@@ -312,14 +312,14 @@ const std::vector<Key>& schema() {
        "with rod_plate_contact = soft: sub-steps per contact time, at least"},
       {"/solver/rod_plate_contact_passes",
        Kind::integer,
-       2,
+       1,
        0,
        10,
        false,
        {},
        "1",
-       "with rod_plate_contact = soft: predictor passes for the velocity-dependent forces at "
-       "each sub-step (docs/physics.md)"},
+       "with rod_plate_contact = soft: Newton passes predicting the velocities of the "
+       "velocity-dependent forces at each sub-step (docs/physics.md)"},
       {"/seed", Kind::integer, 1, 0, 9.2e18, false, {}, "1", "random seed"},
   };
   return keys;

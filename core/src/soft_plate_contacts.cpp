@@ -88,6 +88,10 @@ void gather(const Model& m, const RodMotion& rod, const RodInverseInertia& inver
 // it within the window and the approach rate of the first that does.
 struct PlateForces {
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  // The damping's dependence on the velocities: the generalised force Q(u) on u = (v, omega) is
+  // Q(u0) - A (u - u0), and A acts on (v_z, omega_x, omega_y) alone (a plate's normal is along z):
+  // A = sum of c_k (its share of the window) g_k g_k^T, g_k = (side, side r_y, -side r_x).
+  Mat3 damping = Mat3::Zero();
   bool touching[2] = {false, false};
   double onset_speed[2] = {0, 0};
 };
@@ -142,6 +146,8 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod,
          c.damping * approach * (b - a)) *
         per_window;
     Vec3 f(0, 0, c.side * normal);
+    const Vec3 g(c.side, c.side * c.lever.y(), -c.side * c.lever.x());
+    out.damping += (c.damping * (b - a) * per_window) * g * g.transpose();
     const Vec3 slip(w.point_velocity.x(), w.point_velocity.y(), 0);
     const double slip_speed = slip.norm();
     if (slip_speed > 0) {
@@ -158,6 +164,32 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod,
     out.touching[c.plate] = true;
   }
   return out;
+}
+
+// One Newton step towards the velocities predicted `predict` seconds on, u_p = u + predict M^-1
+// F(u_p), from `predicted` (u_k, at which f was evaluated) with the damping's Jacobian (A:
+// PlateForces::damping): (M + predict A) d = predict F(u_k) - M (u_k - u). By the Woodbury identity
+// in the three velocities that A acts on: d = y - M^-1 P (1 + predict A K)^-1 predict A P^T y, y =
+// predict M^-1 F(u_k) - (u_k - u), K = P^T M^-1 P (1 / M for v_z, the x-y block of I^-1). With the
+// plain fixed-point step instead (d = y), the damping of several spheres in contact at once made
+// each pass correct the last by a factor near -0.4 at 50 sub-steps per contact time, and one pass
+// left the lone rod 9 % slow.
+void predict_velocities(const Model& m, const RodInverseInertia& inverse_inertia,
+                        const PlateForces& f, double predict, const RodMotion& now,
+                        RodMotion& predicted) {
+  const Vec3 dv = f.force * (predict / m.rod.mass) - (predicted.velocity - now.velocity);
+  const Vec3 dw =
+      inverse_inertia * f.torque * predict - (predicted.angular_velocity - now.angular_velocity);
+  const Vec3 unit_x = inverse_inertia * Vec3::UnitX(), unit_y = inverse_inertia * Vec3::UnitY();
+  Mat3 k = Mat3::Zero();
+  k(0, 0) = 1 / m.rod.mass;
+  k(1, 1) = unit_x.x(), k(1, 2) = unit_y.x(), k(2, 1) = unit_x.y(), k(2, 2) = unit_y.y();
+  const Vec3 y(dv.z(), dw.x(), dw.y());
+  const Vec3 z =
+      (Mat3::Identity() + predict * f.damping * k).inverse() * (predict * (f.damping * y));
+  predicted.velocity += dv;
+  predicted.velocity.z() -= z.x() / m.rod.mass;
+  predicted.angular_velocity += dw - (z.y() * unit_x + z.z() * unit_y);
 }
 
 // A kick of the rod by its contact forces at time t over `h`. The forces depend on the velocities,
@@ -182,10 +214,9 @@ double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, d
   }
   const double plate_v = plate.velocity, h = hi - lo;
   PlateForces f = plate_forces(m, rod, inverse_inertia, touches, plate_v, lo, hi, h_sub, law);
+  RodMotion predicted = rod;
   for (int pass = 0; pass < m.rod_plate_contact_passes && predict > 0; ++pass) {
-    RodMotion predicted = rod;
-    predicted.velocity += f.force * (predict / m.rod.mass);
-    predicted.angular_velocity += inverse_inertia * f.torque * predict;
+    predict_velocities(m, inverse_inertia, f, predict, rod, predicted);
     f = plate_forces(m, predicted, inverse_inertia, touches, plate_v, lo, hi, h_sub, law);
   }
   rod.velocity += f.force * (h / m.rod.mass);

@@ -80,7 +80,7 @@ struct Model {
   RodPlateContact rod_plate_contact = RodPlateContact::impulse;
   double rod_plate_contact_time = 2e-5;
   int rod_plate_contact_substeps = 50; // sub-steps per contact time, at least
-  int rod_plate_contact_passes = 2;    // predictor passes per sub-step's kick
+  int rod_plate_contact_passes = 1;    // predictor (Newton) passes per sub-step's kick
   // The rods' budgets (core/src/neighbour_list.hpp, "Rods' budgets"; not scene keys): how far a
   // rod's velocity and spin may change (mm/s) and its contacts may move it (mm) before its pairs'
   // last tests are carried forward. They change the cost, never the trajectory; tests widen them

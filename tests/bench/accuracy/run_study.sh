@@ -16,7 +16,7 @@
 # kick_transitions late_long_e067 window_lone window_rods soft_lone soft_lone_long_contact
 # soft_rods soft_kicks
 # soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 soft_passes soft_kicks_n50
-# soft_cheap soft_cheap_seed2 flock_solver tau tau_dt
+# soft_cheap soft_cheap_seed2 soft_newton_lone soft_newton_kicks soft_newton flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
@@ -407,6 +407,28 @@ for section in "${sections[@]}"; do
         --block 1 "${cheap[@]}"
       run soft_cheap flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
         --block 2 --set box.L=10 --set initial.type=aligned "${cheap[@]}" ;;
+    soft_newton_lone)  # (iv j): the lone rod with the Newton predictor (the soft defaults since it:
+      # 50 sub-steps per contact time, one pass) at 25-800 sub-steps and 1-4 passes (~3 CPU min)
+      soft=(--dt 2.5e-6 --seeds 1:16 --seconds 2 --transient 0.2 --set noise.eps=0
+        --set solver.rod_plate_contact=soft)
+      for np in "25 1" "50 1" "50 2" "50 4" "200 1" "800 1"; do
+        run soft_newton_lone rod "${soft[@]}" --set solver.rod_plate_contact_substeps=${np% *} \
+          --set solver.rod_plate_contact_passes=${np#* }; done ;;
+    soft_newton_kicks)  # (iv j): soft_kicks at the soft defaults with the Newton predictor (~1 CPU min)
+      for kick in "tilt 20" "vz 20" "roll 50" "yaw 20" "side 20"; do
+        run soft_newton_kicks kick --seeds 1:16 --kicks 30 --transient 0.3 --kick-shift 4e-4 \
+          --set noise.eps=0 --dt 2.5e-6 --kick-type ${kick% *} --kick ${kick#* } \
+          --set solver.rod_plate_contact=soft; done ;;
+    soft_newton)  # (iv j): soft_cheap's runs, seeds 1 and 2, at the soft defaults with the Newton
+      # predictor (~20 CPU min)
+      for seed in 1 2; do
+        run soft_newton flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 32 \
+          --transient 0 --block 1 --set beads.area_fraction=0 --set solver.rod_plate_contact=soft
+        run soft_newton flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 32 \
+          --transient 0 --block 2 --set box.L=10 --set initial.type=aligned \
+          --set solver.rod_plate_contact=soft; done
+      run soft_newton flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
+        --block 1 --set solver.rod_plate_contact=soft ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)

@@ -443,12 +443,14 @@ rods_variant_table() {
 [[ ! -s $d/soft_lone.jsonl ]] || lone_variant_table "(iv j) The lone rod with the soft rod-plate contact" "$d/soft_lone.jsonl"
 [[ ! -s $d/soft_lone_long_contact.jsonl ]] ||
   lone_variant_table "(iv j) The lone rod with longer soft contacts" "$d/soft_lone_long_contact.jsonl"
+[[ ! -s $d/soft_newton_lone.jsonl ]] ||
+  lone_variant_table "(iv j) The lone rod with the soft contact's Newton predictor" "$d/soft_newton_lone.jsonl"
 [[ ! -s $d/soft_passes.jsonl ]] ||
   lone_variant_table "(iv j) The lone rod with the soft contact: sub-steps and predictor passes" "$d/soft_passes.jsonl"
-for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2 soft_cheap soft_cheap_seed2; do
+for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2 soft_cheap soft_cheap_seed2 soft_newton; do
   [[ ! -s $d/$section.jsonl ]] || rods_variant_table "(iv j) Many rods with the soft rod-plate contact ($section)" "$d/$section.jsonl"
 done
-for section in soft_kicks soft_kicks_n50; do
+for section in soft_kicks soft_kicks_n50 soft_newton_kicks; do
   [[ -s $d/$section.jsonl ]] || continue
   echo
   echo "### (iv j) The lone rod knocked, with the soft rod-plate contact ($section)"
