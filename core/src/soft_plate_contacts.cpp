@@ -195,13 +195,12 @@ void predict_velocities(const Model& m, const RodInverseInertia& inverse_inertia
 // A kick of the rod by its contact forces at time t over `h`. The forces depend on the velocities,
 // which the leapfrog knows half a sub-step early: they are taken at the velocities predicted for
 // t (`predict`: the time since the velocities' own, h / 2 within the step, 0 at its start), by
-// solver.rod_plate_contact_passes fixed-point passes. The strongly damped contact (the rod-plate
-// e = 0.1) needs two at 50 sub-steps per contact time: the lone rod reads 9.61, 10.60, 10.79 and
-// 10.75 (+- 0.11-0.15) mm/s after 1, 2, 3 and 5 passes, against 10.46 and 10.67 at 800 sub-steps
-// with 1 and 2; at e = 0.3 and 0.5 one pass at 50 meets 800 within 0.04 %; at 200 sub-steps one
-// pass reads 10.48, two 10.60 (docs/ACCURACY.md (iv j)). `touching` holds, per plate (base,
-// lid), whether a sphere of the rod touched it at the previous kick; a plate newly touched gives
-// the rod its noise kick. Returns the deepest overlap over its sphere's diameter.
+// solver.rod_plate_contact_passes Newton steps (predict_velocities). The lone rod at 50 sub-steps
+// per contact time: 10.82, 10.77 and 10.76 (+- 0.11-0.12) mm/s after 1, 2 and 4 steps, against
+// 10.52 at 800 and 10.56 at 25 (one step); with the plain fixed-point passes of before 9.61,
+// 10.60, 10.79 and 10.75 after 1, 2, 3 and 5 (docs/ACCURACY.md (iv j)). `touching` holds, per
+// plate (base, lid), whether a sphere of the rod touched it at the previous kick; a plate newly
+// touched gives the rod its noise kick. Returns the deepest overlap over its sphere's diameter.
 double kick(const Model& m, State& s, std::size_t r, RodMotion& rod, double t, double lo, double hi,
             double h_sub, double predict, const SoftLaw& law, bool touching[2],
             std::vector<PlateTouch>& touches) {

@@ -31,10 +31,10 @@
 // back (free flight is exact), then leapfrog sub-steps (kick h/2, fly h, kick h, ..., kick h/2)
 // of at most T / n (solver.rod_plate_contact_substeps n = 50), each kick's force integrated over
 // the part of its window in which the sphere's linearly extrapolated overlap is positive, at the
-// velocities predicted for the kick by solver.rod_plate_contact_passes = 2 fixed-point passes
-// (kick and plate_forces in soft_plate_contacts.cpp; with these defaults the lone rod's speed is
-// within 1 % of n = 800's, and many rods behave as at n = 200 with one pass, for 40-60 % of its
-// cost: docs/ACCURACY.md (iv j)). Its plate contacts
+// velocities predicted for the kick by solver.rod_plate_contact_passes = 1 Newton step with the
+// damping's Jacobian (kick, predict_velocities and plate_forces in soft_plate_contacts.cpp; with
+// these defaults the lone rod's speed is within 3 % of n = 800's, and many rods behave as at n =
+// 200, for under half its cost: docs/ACCURACY.md (iv j)). Its plate contacts
 // are then taken out of the step's contact list: neither the impulse solver nor the overlap
 // projection sees them (the overlap, ~1e-3 of a diameter, is the contact's own). A rod that also
 // touches a bead, a rod or a side wall has its plate contacts solved as impulses with the rest of

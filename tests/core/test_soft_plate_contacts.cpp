@@ -56,9 +56,10 @@ TEST(SoftPlateContacts, LoneEccentricContactTendsToTheRigidImpact) {
   // along the plate; then v_z = -u + j / M, omega_y = -x j / I_perp (x < 0: the rod turns head
   // down). The soft contact gives that up to its sub-steps' error and the rod's turn during the
   // contact (omega T <= 5e-4 rad). Measured errors of v_z / u and omega_y (relative), e = 0.1,
-  // dt = T / 8, the default two predictor passes: 1.5e-4 / 2.8e-4 at 50 sub-steps per contact
-  // time (T = 20 us), 2.5e-5 / 4.9e-5 at 800; T = 2 us: 2.4e-4 / 4.5e-4 and 2.9e-6 / 5.6e-6 (one
-  // pass: 1.3e-4 / 2.6e-4, 2.4e-5 / 4.6e-5, 7.2e-5 / 1.4e-4, 1.4e-6 / 2.8e-6). (Before each kick's
+  // dt = T / 8, the default one Newton pass: 1.4e-4 / 2.6e-4 at 50 sub-steps per contact time (T
+  // = 20 us), 2.5e-5 / 4.9e-5 at 800; T = 2 us: 2.2e-4 / 4.2e-4 and 2.9e-6 / 5.6e-6 (the plain
+  // fixed-point pass of before: 1.3e-4 / 2.6e-4, 2.4e-5 / 4.6e-5, 7.2e-5 / 1.4e-4, 1.4e-6 / 2.8e-6;
+  // two of them 1.5e-4 / 2.8e-4 at 50). (Before each kick's
   // force was integrated over the part of its window in contact: 2.1e-3 / 4.0e-3 at 50, 6.1e-5 /
   // 1.2e-4 at 800.) At e = 0 the contact, critically damped, lasts longer and the rod turns more
   // during it: 1.6e-4 / 3.6e-4 at 50 and 800, T = 20 us.
@@ -86,12 +87,12 @@ TEST(SoftPlateContacts, NearlyFlatLandingIsContinuousInTheTilt) {
   // tilt from 1e-6 to 1e-3 rad when its spheres are taken one at a time, and none when they are
   // taken together (tests/core/test_contacts.cpp): no limit as the tilt goes to zero. With a
   // contact of 20 us the spin after the landing grows with the tilt from the flat landing's.
-  // Measured (omega_y, rad/s, at tilt 0, 1e-6, 1e-5, 1e-4, 1e-3 rad; two predictor passes, the
+  // Measured (omega_y, rad/s, at tilt 0, 1e-6, 1e-5, 1e-4, 1e-3 rad; one Newton pass, the
   // default): 800 sub-steps per contact time 0.289, 0.376, 1.180, 9.156, 13.32; 3200: 0.288,
-  // 0.376, 1.180, 9.155, 13.32; 200: 0.311, 0.395, 1.196, 9.166, 13.32; 100: 0.349, 0.415, 1.252,
-  // 9.207, 13.32; the default 50: 0.792, 0.902, 1.589, 9.394, 13.33 (one pass: 800 0.286, ...,
-  // 13.320; 200 0.263, 0.345, 1.146, 9.128; 50 0.075, 0.233, 0.874, 8.750; at 50 the passes
-  // converge in alternation to 0.649 at tilt 0, the sub-steps' own error). The error of n
+  // 0.376, 1.180, 9.155, 13.32; 200: 0.308, 0.391, 1.192, 9.164, 13.32; 100: 0.321, 0.391, 1.228,
+  // 9.190, 13.32; the default 50: 0.723, 0.836, 1.450, 9.287, 13.33; 25: 0.820, 0.901, 1.650,
+  // 9.513, 13.35 (the plain fixed-point pass of before: 800 0.286, ..., 13.320; 50 0.075, 0.233,
+  // 0.874, 8.750, its passes converging in alternation to 0.649 at tilt 0). The error of n
   // sub-steps per contact time is in docs/ACCURACY.md (iv j). Flat, the seven
   // contacts act as one and are overdamped together (each has the damping that makes it alone
   // restitute e, so together they have sqrt(7) times a lone contact's damping ratio): the rod lands
@@ -118,10 +119,10 @@ TEST(SoftPlateContacts, NearlyFlatLandingIsContinuousInTheTilt) {
 TEST(SoftPlateContacts, RodAtRestOnAStillPlateStaysAtRest) {
   // Flat on its tail spheres, at rest, with gravity and the default friction: it sinks into the
   // springs by about M g / (7 k) ~ 7e-8 mm, tips by 6e-8 rad (the springs' centroid is not under
-  // the centre of mass) and stays. Not quite: the regularised friction chatters at the sub-steps
-  // and lets it creep (measured: 1.5e-6 mm over 0.05 s, 31 nm/s, along the axis, at the default
-  // 50 sub-steps and two passes; 1.2e-6 mm with the earlier defaults; with mu = 0 the pose is fixed
-  // to round-off).
+  // the centre of mass) and stays: 2.3e-9 mm of creep over 0.05 s (0.05 nm/s). With the plain
+  // fixed-point predictor of before, the regularised friction chattered at the sub-steps and let
+  // it creep 1.2-1.5e-6 mm (25-31 nm/s) along the axis; with mu = 0 the pose is fixed to
+  // round-off.
   const Model m = model_with(soft_scene(2e-5, 2.5e-6, 0.1, 0.03, 9810.0));
   Simulator sim(m, falling_rod(m, 0.0, 0.0, 0.0));
   for (int i = 0; i < 20000; ++i)
@@ -132,7 +133,7 @@ TEST(SoftPlateContacts, RodAtRestOnAStillPlateStaysAtRest) {
   const State& s = sim.state();
   EXPECT_LT(s.rods.velocity[0].norm(), 1e-3);
   EXPECT_LT(s.rods.angular_velocity[0].norm(), 1e-3);
-  EXPECT_LT((s.rods.position[0] - x).norm(), 5e-6);
+  EXPECT_LT((s.rods.position[0] - x).norm(), 1e-7);
   EXPECT_LT((s.rods.axis[0] - axis).norm(), 1e-9);
   EXPECT_NEAR(s.rods.position[0].z(), m.rod.radius.front(), 1e-6);
   EXPECT_NEAR(s.rods.axis[0].z(), 0.0, 1e-6);
