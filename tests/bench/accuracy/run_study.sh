@@ -16,7 +16,8 @@
 # kick_transitions late_long_e067 window_lone window_rods soft_lone soft_lone_long_contact
 # soft_rods soft_kicks
 # soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 soft_passes soft_kicks_n50
-# soft_cheap soft_cheap_seed2 soft_newton_lone soft_newton_kicks soft_newton flock_solver tau tau_dt
+# soft_cheap soft_cheap_seed2 soft_newton_lone soft_newton_kicks soft_newton soft_newton_n25
+# flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*,
@@ -429,6 +430,14 @@ for section in "${sections[@]}"; do
           --set solver.rod_plate_contact=soft; done
       run soft_newton flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
         --block 1 --set solver.rod_plate_contact=soft ;;
+    soft_newton_n25)  # (iv j): soft_newton's seed-1 runs at 25 sub-steps per contact time (~8 CPU min)
+      n25=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=25)
+      run soft_newton_n25 flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
+        --block 1 --set beads.area_fraction=0 "${n25[@]}"
+      run soft_newton_n25 flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 32 --transient 0 \
+        --block 2 --set box.L=10 --set initial.type=aligned "${n25[@]}"
+      run soft_newton_n25 flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
+        --block 1 "${n25[@]}" ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)

@@ -447,7 +447,7 @@ rods_variant_table() {
   lone_variant_table "(iv j) The lone rod with the soft contact's Newton predictor" "$d/soft_newton_lone.jsonl"
 [[ ! -s $d/soft_passes.jsonl ]] ||
   lone_variant_table "(iv j) The lone rod with the soft contact: sub-steps and predictor passes" "$d/soft_passes.jsonl"
-for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2 soft_cheap soft_cheap_seed2 soft_newton; do
+for section in soft_rods soft_mixture soft_long soft_long_seed2 soft_order soft_order_seed2 soft_cheap soft_cheap_seed2 soft_newton soft_newton_n25; do
   [[ ! -s $d/$section.jsonl ]] || rods_variant_table "(iv j) Many rods with the soft rod-plate contact ($section)" "$d/$section.jsonl"
 done
 for section in soft_kicks soft_kicks_n50 soft_newton_kicks; do
