@@ -73,8 +73,8 @@ void gather(const Model& m, const RodMotion& rod, const RodInverseInertia& inver
       const Vec3 lever = m.rod.offset[k] * rod.axis - Vec3(0, 0, side * radius);
       const Vec3 arm = lever.cross(Vec3(0, 0, side));
       const double mass = 1 / (1 / m.rod.mass + inverse_inertia.quadratic(arm));
-      out.push_back(
-          {plate, side, -gap, lever, 2 * law.zeta * std::sqrt(law.stiffness * mass), 2 * radius});
+      out.push_back({plate, side, -gap, lever, arm, 2 * law.zeta * std::sqrt(law.stiffness * mass),
+                     2 * radius});
     }
   }
 }
@@ -146,7 +146,7 @@ PlateForces plate_forces(const Model& m, const RodMotion& rod,
          c.damping * approach * (b - a)) *
         per_window;
     Vec3 f(0, 0, c.side * normal);
-    const Vec3 g(c.side, c.side * c.lever.y(), -c.side * c.lever.x());
+    const Vec3 g(c.side, c.arm.x(), c.arm.y()); // the normal's row in (v_z, omega_x, omega_y)
     out.damping += (c.damping * (b - a) * per_window) * g * g.transpose();
     const Vec3 slip(w.point_velocity.x(), w.point_velocity.y(), 0);
     const double slip_speed = slip.norm();

@@ -65,6 +65,7 @@ struct SoftPlateScratch {
     double side;     // the plate's normal into the rod, along z
     double overlap;  // mm
     Vec3 lever;      // from the centre of mass to the contact point (mm)
+    Vec3 arm;        // lever x normal: the normal force's torque per unit force (mm)
     double damping;  // c_k (mg/s)
     double diameter; // mm
   };
