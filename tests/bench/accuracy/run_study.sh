@@ -17,10 +17,11 @@
 # soft_rods soft_kicks
 # soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 soft_passes soft_kicks_n50
 # soft_cheap soft_cheap_seed2 soft_newton_lone soft_newton_kicks soft_newton soft_newton_n25
+# toi_starts toi_starts_fine toi_rods_starts
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
-# soft*,
+# soft*, toi*,
 # which are run by name).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
@@ -438,6 +439,19 @@ for section in "${sections[@]}"; do
         --block 2 --set box.L=10 --set initial.type=aligned "${n25[@]}"
       run soft_newton_n25 flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
         --block 1 "${n25[@]}" ;;
+    toi_starts)  # (iv k): flock_dt_starts_in_time's protocol at 5 us, seeds 1-160 (~10 CPU min)
+      for ((seed = 1; seed <= 160; ++seed)); do
+        run toi_starts flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
+    toi_starts_fine)  # (iv k): the same at 1.25 us, the reference (~23 CPU min)
+      for ((seed = 1; seed <= 160; ++seed)); do
+        run toi_starts_fine flock --independent --dt 1.25e-6 --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
+    toi_rods_starts)  # (iv k): the rods alone likewise at 5 and 1.25 us, seeds 1-160 (~6 CPU min)
+      for ((seed = 1; seed <= 160; ++seed)); do for dt in 5e-6 1.25e-6; do
+        run toi_rods_starts flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set beads.area_fraction=0 --set solver.late_impacts=time_of_impact
+      done; done ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)
