@@ -18,6 +18,7 @@
 # soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 soft_passes soft_kicks_n50
 # soft_cheap soft_cheap_seed2 soft_newton_lone soft_newton_kicks soft_newton soft_newton_n25
 # toi_starts toi_starts_fine toi_rods_starts toi_starts_finest first_order_starts_finest
+# toi_starts_finest_more first_order_starts_finest_more
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -460,6 +461,14 @@ for section in "${sections[@]}"; do
     first_order_starts_finest)  # (iv k): the same with first_order (the default), seeds 1-40
       for ((seed = 1; seed <= 40; ++seed)); do
         run first_order_starts_finest flock --independent --dt 6.25e-7 --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3; done ;;
+    toi_starts_finest_more)  # (iv k): toi_starts_finest's seeds 41-160 (~30 min of one core)
+      for ((seed = 41; seed <= 160; ++seed)); do
+        run toi_starts_finest_more flock --independent --dt 6.25e-7 --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
+    first_order_starts_finest_more)  # (iv k): first_order_starts_finest's seeds 41-160
+      for ((seed = 41; seed <= 160; ++seed)); do
+        run first_order_starts_finest_more flock --independent --dt 6.25e-7 --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3; done ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50

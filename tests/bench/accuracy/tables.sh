@@ -414,6 +414,15 @@ escape_table() {
 [[ ! -s $d/flock_dt_starts_in_time.jsonl ]] ||
   independent_starts_tables "(iv g) Flock scene with time_of_impact: independent starts" "" \
     "$d/flock_dt_starts_in_time.jsonl"
+[[ ! -s $d/toi_starts.jsonl || ! -s $d/toi_starts_fine.jsonl ]] ||
+  independent_starts_tables "(iv k) Flock scene with time_of_impact: 160 independent starts (engine 99d7a5d)" "" \
+    <(cat "$d/toi_starts.jsonl" "$d/toi_starts_fine.jsonl" "$d"/toi_starts_finest*.jsonl)
+[[ ! -s $d/first_order_starts_finest.jsonl ]] ||
+  independent_starts_tables "(iv k) Flock scene with first_order: (iv e)'s starts and 0.625 us (engine 99d7a5d)" "" \
+    <(cat "$d/flock_dt_starts_first_order.jsonl" "$d"/first_order_starts_finest*.jsonl)
+[[ ! -s $d/toi_rods_starts.jsonl ]] ||
+  independent_starts_tables "(iv k) The rods alone with time_of_impact: 160 independent starts (engine 99d7a5d)" "" \
+    "$d/toi_rods_starts.jsonl"
 [[ ! -s $d/late_long_in_time.jsonl ]] ||
   late_tables "(iv g) The rods alone over 32 s from a random start (time_of_impact), 4 s columns" "$d/late_long_in_time.jsonl" 4
 [[ ! -s $d/late_long_substeps.jsonl ]] ||
