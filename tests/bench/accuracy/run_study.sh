@@ -18,7 +18,8 @@
 # soft_mixture soft_long soft_order soft_long_seed2 soft_order_seed2 soft_passes soft_kicks_n50
 # soft_cheap soft_cheap_seed2 soft_newton_lone soft_newton_kicks soft_newton soft_newton_n25
 # toi_starts toi_starts_fine toi_rods_starts toi_starts_finest first_order_starts_finest
-# toi_starts_finest_more first_order_starts_finest_more
+# toi_starts_finest_more first_order_starts_finest_more toi_rods_starts_finest
+# first_order_starts_2500ns first_order_starts_1250ns symmetric_rod symmetric_rod_soft
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -470,6 +471,33 @@ for section in "${sections[@]}"; do
       for ((seed = 41; seed <= 160; ++seed)); do
         run first_order_starts_finest_more flock --independent --dt 6.25e-7 --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3; done ;;
+    toi_rods_starts_finest)  # (iv k): toi_rods_starts at 0.625 us, seeds 1-80 (~15 CPU min)
+      for ((seed = 1; seed <= 80; ++seed)); do
+        run toi_rods_starts_finest flock --independent --dt 6.25e-7 --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3 --set beads.area_fraction=0 \
+          --set solver.late_impacts=time_of_impact; done ;;
+    first_order_starts_2500ns)  # (iv k): flock_dt_starts_first_order's 2.5 us starts (seeds
+      # 1-160) again with the engine of the 0.625 us sets (~17 CPU min)
+      for ((seed = 1; seed <= 160; ++seed)); do
+        run first_order_starts_2500ns flock --independent --dt 2.5e-6 --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3; done ;;
+    first_order_starts_1250ns)  # (iv k): the same at 1.25 us (~28 CPU min)
+      for ((seed = 1; seed <= 160; ++seed)); do
+        run first_order_starts_1250ns flock --independent --dt 1.25e-6 --seeds $seed:$seed \
+          --seconds 0.5 --transient 0.3; done ;;
+    symmetric_rod)  # (iv k): a rod of 13 equal spheres (no polarity; the test
+      # SingleParticle.RodOfEqualSpheresHasNoDirection at the default) with both schemes at 5, 2.5
+      # and 1.25 us, seeds 1-8, 1 s from rest (~1 CPU min)
+      for late in time_of_impact first_order; do for dt in 5e-6 2.5e-6 1.25e-6; do
+        run symmetric_rod rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
+          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
+          --set solver.late_impacts=$late; done; done ;;
+    symmetric_rod_soft)  # (iv k): symmetric_rod with the soft rod-plate contact at 5, 2.5 and
+      # 1.25 us (~2 CPU min)
+      for dt in 5e-6 2.5e-6 1.25e-6; do
+        run symmetric_rod_soft rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
+          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
+          --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_time=2e-5; done ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)
