@@ -420,9 +420,13 @@ escape_table() {
 [[ ! -s $d/first_order_starts_finest.jsonl ]] ||
   independent_starts_tables "(iv k) Flock scene with first_order: (iv e)'s starts and 0.625 us (engine 99d7a5d)" "" \
     <(cat "$d/flock_dt_starts_first_order.jsonl" "$d"/first_order_starts_finest*.jsonl)
+[[ ! -s $d/first_order_starts_2500ns.jsonl ]] ||
+  independent_starts_tables "(iv k) Flock scene with first_order, every dt with engine 99d7a5d" "" \
+    <(cat "$d"/first_order_starts_2500ns.jsonl "$d"/first_order_starts_1250ns.jsonl \
+      "$d"/first_order_starts_finest*.jsonl)
 [[ ! -s $d/toi_rods_starts.jsonl ]] ||
-  independent_starts_tables "(iv k) The rods alone with time_of_impact: 160 independent starts (engine 99d7a5d)" "" \
-    "$d/toi_rods_starts.jsonl"
+  independent_starts_tables "(iv k) The rods alone with time_of_impact (engine 99d7a5d)" "" \
+    <(cat "$d/toi_rods_starts.jsonl" "$d"/toi_rods_starts_finest.jsonl)
 [[ ! -s $d/late_long_in_time.jsonl ]] ||
   late_tables "(iv g) The rods alone over 32 s from a random start (time_of_impact), 4 s columns" "$d/late_long_in_time.jsonl" 4
 [[ ! -s $d/late_long_substeps.jsonl ]] ||
