@@ -445,7 +445,7 @@ for section in "${sections[@]}"; do
       for ((seed = 1; seed <= 160; ++seed)); do
         run toi_starts flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 0.5 \
           --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
-    toi_starts_fine)  # (iv k): the same at 1.25 us, the reference (~23 CPU min)
+    toi_starts_fine)  # (iv k): the same at 1.25 us (~23 CPU min)
       for ((seed = 1; seed <= 160; ++seed)); do
         run toi_starts_fine flock --independent --dt 1.25e-6 --seeds $seed:$seed --seconds 0.5 \
           --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;

@@ -418,7 +418,7 @@ escape_table() {
   independent_starts_tables "(iv k) Flock scene with time_of_impact: 160 independent starts (engine 99d7a5d)" "" \
     <(cat "$d/toi_starts.jsonl" "$d/toi_starts_fine.jsonl" "$d"/toi_starts_finest*.jsonl)
 [[ ! -s $d/first_order_starts_finest.jsonl ]] ||
-  independent_starts_tables "(iv k) Flock scene with first_order: (iv e)'s starts and 0.625 us (engine 99d7a5d)" "" \
+  independent_starts_tables "(iv k) Flock scene with first_order: (iv e)'s starts (12-19) and 0.625 us (engine 99d7a5d)" "" \
     <(cat "$d/flock_dt_starts_first_order.jsonl" "$d"/first_order_starts_finest*.jsonl)
 [[ ! -s $d/first_order_starts_2500ns.jsonl ]] ||
   independent_starts_tables "(iv k) Flock scene with first_order, every dt with engine 99d7a5d" "" \
