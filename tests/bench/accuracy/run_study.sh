@@ -20,6 +20,7 @@
 # toi_starts toi_starts_fine toi_rods_starts toi_starts_finest first_order_starts_finest
 # toi_starts_finest_more first_order_starts_finest_more toi_rods_starts_finest
 # first_order_starts_2500ns first_order_starts_1250ns symmetric_rod symmetric_rod_soft
+# symmetric_rod_sweeps sweeps200_starts_a sweeps200_starts_b
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -498,6 +499,17 @@ for section in "${sections[@]}"; do
         run symmetric_rod_soft rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
           --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
           --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_time=2e-5; done ;;
+    symmetric_rod_sweeps)  # (iv k): symmetric_rod with solver.max_sweeps = 100 and 500 (~1 CPU min)
+      for sweeps in 100 500; do for late in first_order time_of_impact; do for dt in 2.5e-6 1.25e-6; do
+        run symmetric_rod_sweeps rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
+          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
+          --set solver.late_impacts=$late --set solver.max_sweeps=$sweeps; done; done; done ;;
+    sweeps200_starts_a | sweeps200_starts_b)  # (iv k): first_order_starts_2500ns with
+      # solver.max_sweeps = 200, seeds 1-80 (a) and 81-160 (b) (~10 CPU min each)
+      first=1; [[ $section == sweeps200_starts_b ]] && first=81
+      for ((seed = first; seed < first + 80; ++seed)); do
+        run "$section" flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set solver.max_sweeps=200; done ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)
