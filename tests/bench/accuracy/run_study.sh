@@ -455,37 +455,27 @@ for section in "${sections[@]}"; do
         run toi_rods_starts flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
           --transient 0.3 --set beads.area_fraction=0 --set solver.late_impacts=time_of_impact
       done; done ;;
-    toi_starts_finest)  # (iv k): is 1.25 us converged? time_of_impact at 0.625 us, seeds 1-40
-      # (~15 CPU min)
-      for ((seed = 1; seed <= 40; ++seed)); do
-        run toi_starts_finest flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
-    first_order_starts_finest)  # (iv k): the same with first_order (the default), seeds 1-40
-      for ((seed = 1; seed <= 40; ++seed)); do
-        run first_order_starts_finest flock --independent --dt 6.25e-7 --seeds $seed:$seed \
-          --seconds 0.5 --transient 0.3; done ;;
-    toi_starts_finest_more)  # (iv k): toi_starts_finest's seeds 41-160 (~30 min of one core)
-      for ((seed = 41; seed <= 160; ++seed)); do
-        run toi_starts_finest_more flock --independent --dt 6.25e-7 --seeds $seed:$seed \
-          --seconds 0.5 --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
-    first_order_starts_finest_more)  # (iv k): first_order_starts_finest's seeds 41-160
-      for ((seed = 41; seed <= 160; ++seed)); do
-        run first_order_starts_finest_more flock --independent --dt 6.25e-7 --seeds $seed:$seed \
-          --seconds 0.5 --transient 0.3; done ;;
+    toi_starts_finest | toi_starts_finest_more | first_order_starts_finest | \
+      first_order_starts_finest_more)  # (iv k): is 1.25 us converged? The protocol at 0.625 us
+      # with time_of_impact (toi_*) or first_order, seeds 1-40 (*_finest, ~15 CPU min) and 41-160
+      # (*_more, ~30 min of one core)
+      late=(); [[ $section == toi_* ]] && late=(--set solver.late_impacts=time_of_impact)
+      first=1 last=40; [[ $section == *_more ]] && first=41 last=160
+      for ((seed = first; seed <= last; ++seed)); do
+        run "$section" flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 "${late[@]}"; done ;;
     toi_rods_starts_finest)  # (iv k): toi_rods_starts at 0.625 us, seeds 1-80 (~15 CPU min)
       for ((seed = 1; seed <= 80; ++seed)); do
         run toi_rods_starts_finest flock --independent --dt 6.25e-7 --seeds $seed:$seed \
           --seconds 0.5 --transient 0.3 --set beads.area_fraction=0 \
           --set solver.late_impacts=time_of_impact; done ;;
-    first_order_starts_2500ns)  # (iv k): flock_dt_starts_first_order's 2.5 us starts (seeds
-      # 1-160) again with the engine of the 0.625 us sets (~17 CPU min)
+    first_order_starts_2500ns | first_order_starts_1250ns)  # (iv k): flock_dt_starts_first_order's
+      # 2.5 and 1.25 us starts (seeds 1-160) again with the engine of the 0.625 us sets (~17 and
+      # ~28 CPU min)
+      dt=2.5e-6; [[ $section == *_1250ns ]] && dt=1.25e-6
       for ((seed = 1; seed <= 160; ++seed)); do
-        run first_order_starts_2500ns flock --independent --dt 2.5e-6 --seeds $seed:$seed \
-          --seconds 0.5 --transient 0.3; done ;;
-    first_order_starts_1250ns)  # (iv k): the same at 1.25 us (~28 CPU min)
-      for ((seed = 1; seed <= 160; ++seed)); do
-        run first_order_starts_1250ns flock --independent --dt 1.25e-6 --seeds $seed:$seed \
-          --seconds 0.5 --transient 0.3; done ;;
+        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3; done ;;
     symmetric_rod)  # (iv k): a rod of 13 equal spheres (no polarity; the test
       # SingleParticle.RodOfEqualSpheresHasNoDirection at the default) with both schemes at 5, 2.5
       # and 1.25 us, seeds 1-8, 1 s from rest (~1 CPU min)
