@@ -20,7 +20,8 @@
 # toi_starts toi_starts_fine toi_rods_starts toi_starts_finest first_order_starts_finest
 # toi_starts_finest_more first_order_starts_finest_more toi_rods_starts_finest
 # first_order_starts_2500ns first_order_starts_1250ns symmetric_rod symmetric_rod_soft
-# symmetric_rod_sweeps sweeps200_starts_a sweeps200_starts_b
+# symmetric_rod_sweeps sweeps200_starts_a sweeps200_starts_b sweeps1000_starts_a sweeps1000_starts_b
+# sweeps200_starts_1250ns_a sweeps200_starts_1250ns_b sweeps200_starts_625ns_a sweeps200_starts_625ns_b
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -494,12 +495,17 @@ for section in "${sections[@]}"; do
         run symmetric_rod_sweeps rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
           --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
           --set solver.late_impacts=$late --set solver.max_sweeps=$sweeps; done; done; done ;;
-    sweeps200_starts_a | sweeps200_starts_b)  # (iv k): first_order_starts_2500ns with
-      # solver.max_sweeps = 200, seeds 1-80 (a) and 81-160 (b) (~10 CPU min each)
-      first=1; [[ $section == sweeps200_starts_b ]] && first=81
+    sweeps200_starts_a | sweeps200_starts_b | sweeps1000_starts_a | sweeps1000_starts_b | \
+      sweeps200_starts_1250ns_a | sweeps200_starts_1250ns_b | sweeps200_starts_625ns_a | \
+      sweeps200_starts_625ns_b)  # (iv k, l): first_order_starts_2500ns with solver.max_sweeps =
+      # 200 or 1000 (sweeps<N>_*) at 2.5 us, or 1.25 / 0.625 us (*_1250ns_*, *_625ns_*), seeds
+      # 1-80 (*_a) and 81-160 (*_b) (~8 / 15 / 30 CPU min each at 2.5 / 1.25 / 0.625 us)
+      sweeps=${section#sweeps}; sweeps=${sweeps%%_*}
+      dt=2.5e-6; [[ $section == *_1250ns_* ]] && dt=1.25e-6; [[ $section == *_625ns_* ]] && dt=6.25e-7
+      first=1; [[ $section == *_b ]] && first=81
       for ((seed = first; seed < first + 80; ++seed)); do
-        run "$section" flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set solver.max_sweeps=200; done ;;
+        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set solver.max_sweeps="$sweeps"; done ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)
