@@ -58,7 +58,7 @@ struct Model {
   // Time stepping and the contact solver.
   double dt = 0, duration = 0, output_interval = 0; // s
   std::int64_t steps_per_frame = 0, total_frames = 0;
-  int max_sweeps = 0;               // cap on Gauss-Seidel sweeps per phase
+  int max_sweeps = 0;               // cap on Gauss-Seidel sweeps per island and phase
   int position_sweeps = 0;          // overlap projection sweeps
   double velocity_tolerance = 0;    // mm/s: a contact approaching slower than this is resolved
   double restitution_threshold = 0; // mm/s: impacts slower than this are perfectly inelastic
