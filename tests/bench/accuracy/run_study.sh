@@ -22,6 +22,8 @@
 # first_order_starts_2500ns first_order_starts_1250ns symmetric_rod symmetric_rod_soft
 # symmetric_rod_sweeps sweeps200_starts_a sweeps200_starts_b sweeps1000_starts_a sweeps1000_starts_b
 # sweeps200_starts_1250ns_a sweeps200_starts_1250ns_b sweeps200_starts_625ns_a sweeps200_starts_625ns_b
+# symmetric_rod_sweeps200 toi_sweeps200_starts_a toi_sweeps200_starts_b sweeps200_starts_5000ns_a
+# sweeps200_starts_5000ns_b
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -495,13 +497,28 @@ for section in "${sections[@]}"; do
         run symmetric_rod_sweeps rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
           --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
           --set solver.late_impacts=$late --set solver.max_sweeps=$sweeps; done; done; done ;;
+    symmetric_rod_sweeps200)  # (iv l): symmetric_rod with solver.max_sweeps = 200 (the default
+      # since d8cc8a6) at 5, 2.5 and 1.25 us (~1 CPU min)
+      for late in first_order time_of_impact; do for dt in 5e-6 2.5e-6 1.25e-6; do
+        run symmetric_rod_sweeps200 rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
+          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
+          --set solver.late_impacts=$late --set solver.max_sweeps=200; done; done ;;
+    toi_sweeps200_starts_a | toi_sweeps200_starts_b)  # (iv l): toi_starts (time_of_impact at 5
+      # us) with solver.max_sweeps = 200, seeds 1-80 (a) and 81-160 (b) (~5 CPU min each)
+      first=1; [[ $section == *_b ]] && first=81
+      for ((seed = first; seed < first + 80; ++seed)); do
+        run "$section" flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=200
+      done ;;
     sweeps200_starts_a | sweeps200_starts_b | sweeps1000_starts_a | sweeps1000_starts_b | \
       sweeps200_starts_1250ns_a | sweeps200_starts_1250ns_b | sweeps200_starts_625ns_a | \
-      sweeps200_starts_625ns_b)  # (iv k, l): first_order_starts_2500ns with solver.max_sweeps =
-      # 200 or 1000 (sweeps<N>_*) at 2.5 us, or 1.25 / 0.625 us (*_1250ns_*, *_625ns_*), seeds
-      # 1-80 (*_a) and 81-160 (*_b) (~8 / 15 / 30 CPU min each at 2.5 / 1.25 / 0.625 us)
+      sweeps200_starts_625ns_b | sweeps200_starts_5000ns_a | sweeps200_starts_5000ns_b)  # (iv k,
+      # l): first_order_starts_2500ns with solver.max_sweeps = 200 or 1000 (sweeps<N>_*) at 2.5
+      # us, or 5 / 1.25 / 0.625 us (*_5000ns_*, *_1250ns_*, *_625ns_*), seeds 1-80 (*_a) and
+      # 81-160 (*_b) (~5 / 8 / 15 / 30 CPU min each at 5 / 2.5 / 1.25 / 0.625 us)
       sweeps=${section#sweeps}; sweeps=${sweeps%%_*}
       dt=2.5e-6; [[ $section == *_1250ns_* ]] && dt=1.25e-6; [[ $section == *_625ns_* ]] && dt=6.25e-7
+      [[ $section == *_5000ns_* ]] && dt=5e-6
       first=1; [[ $section == *_b ]] && first=81
       for ((seed = first; seed < first + 80; ++seed)); do
         run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
