@@ -79,15 +79,24 @@ TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
   // Thirteen equal spheres: fore-aft symmetric, so no mean drive along the axis. Round-off and
   // the noise break the symmetry of a horizontal start, and such a rod can rock and creep either
   // way; over eight starts the mean along-axis speed must vanish within its error, and every
-  // start must be slow next to the polar rod (measured: |v| < 0.3 mm/s against 12 mm/s).
-  std::vector<double> speeds;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed)
-    speeds.push_back(
-        run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}}}, 1.0, seed)
-            .speed_along_axis);
-  const auto [mean, error] = mean_and_error(speeds);
-  std::printf("symmetric rod: mean along-axis speed %.3f +- %.3f mm/s\n", mean, error);
-  EXPECT_LT(std::abs(mean), 3 * error + 0.02);
-  for (double v : speeds)
-    EXPECT_LT(std::abs(v), 1.0);
+  // start must be slow next to the polar rod (12 mm/s). A flat rod's 13 plate contacts form one
+  // Gauss-Seidel island: stopped at a cap it did not reach convergence in (solver.max_sweeps 50,
+  // the default until 2026-12-24), the sweep leaves an asymmetric iterate and the rod drifts at
+  // 0.0086 +- 0.00002 mm/s at 2.5 us and 0.053 +- 0.002 at 1.25 us (docs/ACCURACY.md (iv k); this
+  // test with max_sweeps 50 fails at both steps). Measured at the default 200 sweeps: 1.2e-6 and
+  // 0.9e-6 mm/s, every start below 1e-5 mm/s.
+  for (const double dt : {2.5e-6, 1.25e-6}) {
+    std::vector<double> speeds;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed)
+      speeds.push_back(run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}},
+                                {"time", {{"dt", dt}}}},
+                               1.0, seed)
+                           .speed_along_axis);
+    const auto [mean, error] = mean_and_error(speeds);
+    std::printf("symmetric rod at dt = %g s: mean along-axis speed %.3g +- %.2g mm/s\n", dt, mean,
+                error);
+    EXPECT_LT(std::abs(mean), 3 * error + 0.002) << "dt = " << dt;
+    for (double v : speeds)
+      EXPECT_LT(std::abs(v), 0.01) << "dt = " << dt;
+  }
 }
