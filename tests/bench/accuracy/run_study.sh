@@ -22,8 +22,9 @@
 # first_order_starts_2500ns first_order_starts_1250ns symmetric_rod symmetric_rod_soft
 # symmetric_rod_sweeps sweeps200_starts_a sweeps200_starts_b sweeps1000_starts_a sweeps1000_starts_b
 # sweeps200_starts_1250ns_a sweeps200_starts_1250ns_b sweeps200_starts_625ns_a sweeps200_starts_625ns_b
-# symmetric_rod_sweeps200 toi_sweeps200_starts_a toi_sweeps200_starts_b sweeps200_starts_5000ns_a
+# symmetric_rod_sweeps200 sweeps200_starts_5000ns_a
 # sweeps200_starts_5000ns_b sweeps200_starts_312ns_a sweeps200_starts_312ns_b sweeps1000_starts_625ns_a
+# rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -503,13 +504,12 @@ for section in "${sections[@]}"; do
         run symmetric_rod_sweeps200 rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
           --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
           --set solver.late_impacts=$late --set solver.max_sweeps=200; done; done ;;
-    toi_sweeps200_starts_a | toi_sweeps200_starts_b)  # (iv l): toi_starts (time_of_impact at 5
-      # us) with solver.max_sweeps = 200, seeds 1-80 (a) and 81-160 (b) (~5 CPU min each)
-      first=1; [[ $section == *_b ]] && first=81
-      for ((seed = first; seed < first + 80; ++seed)); do
-        run "$section" flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=200
-      done ;;
+    rods_sweeps200_starts_2500ns | rods_sweeps200_starts_625ns)  # (iv l): the rods alone (Phi_b
+      # = 0) with solver.max_sweeps = 200 at 2.5 and 0.625 us, seeds 1-80 (~3 and ~13 CPU min)
+      dt=2.5e-6; [[ $section == *_625ns ]] && dt=6.25e-7
+      for ((seed = 1; seed <= 80; ++seed)); do
+        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set beads.area_fraction=0 --set solver.max_sweeps=200; done ;;
     sweeps200_starts_a | sweeps200_starts_b | sweeps1000_starts_a | sweeps1000_starts_b | \
       sweeps200_starts_1250ns_a | sweeps200_starts_1250ns_b | sweeps200_starts_625ns_a | \
       sweeps200_starts_625ns_b | sweeps200_starts_5000ns_a | sweeps200_starts_5000ns_b | \

@@ -147,7 +147,7 @@ tau_tables() {
 # start, transient and measurement. Arguments: heading, file for the plot data ('' for none), file of
 # JSON lines.
 independent_starts_tables() {
-  local heading=$1 plot=$2 input=$3 starts
+  local heading=$1 plot=$2 input=$3 ref=${4:-1.25e-6} starts
   # Fully independent realisations (flock --independent): per seed its own random start, transient
   # and measurement (flock_dt_starts: 5, 2.5, 1.25 us; flock_dt_starts_fine: 0.625 us, if run).
   # Mean and s.e. over the seeds per dt; differences to 1.25 us with the s.e. of
@@ -170,15 +170,15 @@ independent_starts_tables() {
   echo "|---|---|---|---|---|---|---|---|---|---|"
   jq -r "$SIG"'.[] | "| \(.dt*1e6) | \(.n) | \(.a.m*1000|round/1000) +- \(.a.se*1000|round/1000) | \(.r.m*1000|round/1000) +- \(.r.se*1000|round/1000) | \(.b.m*1000|round/1000) +- \(.b.se*1000|round/1000) | \(.u.m|sig2) +- \(.u.se|sig2) | \(.o.m|sig2) +- \(.o.se|sig2) (\(.omax|sig2)) | \(.k.m) +- \(.k.se) | \(.c.m*100|round/100) +- \(.c.se*100|round/100) | \(.w.m*100|round/100) |"' <<< "$starts"
   echo
-  echo "Difference to 1.25 us (dt - ref), its standard error sqrt(se^2 + se_ref^2), in units of that s.e., relative to the 1.25 us mean, and the 95 % interval of the relative difference:"
+  echo "Difference to $(jq -n "$ref*1e6") us (dt - ref), its standard error sqrt(se^2 + se_ref^2), in units of that s.e., relative to the reference's mean, and the 95 % interval of the relative difference:"
   echo
   echo "| dt (us) | observable | difference | s.e. of difference | difference / s.e. | relative | 95 % interval, relative |"
   echo "|---|---|---|---|---|---|---|"
-  jq -r "$SIG"'
+  jq -r --argjson ref "$ref" "$SIG"'
     def t975(df): 1.959964 as $z | $z + ($z*$z*$z + $z)/(4*df) + (5*pow($z;5) + 16*$z*$z*$z + 3*$z)/(96*df*df);
     def fmt: if (.|fabs) >= 0.01 or . == 0 then (.*1000|round/1000|tostring) else sig2 end;
     def num: if . < 0 then "-" + (-. | fmt) else fmt end;
-    (map(select((.dt - 1.25e-6)|fabs < 1e-12))[0]) as $r | .[] | select(.dt != $r.dt) as $x
+    (map(select((.dt - $ref)|fabs < 1e-12))[0]) as $r | .[] | select(.dt != $r.dt) as $x
     | [["rod speed along axis (mm/s)", "a"], ["rod <|v_xy|> (mm/s)", "r"], ["bead <|v_xy|> (mm/s)", "b"],
        ["unresolved per step", "u"], ["max overlap / d", "o"], ["energy clamps per step", "k"],
        ["CPU s per sim. s", "c"]][]
@@ -424,6 +424,15 @@ escape_table() {
   independent_starts_tables "(iv k) Flock scene with first_order, every dt with engine 99d7a5d" "" \
     <(cat "$d"/first_order_starts_2500ns.jsonl "$d"/first_order_starts_1250ns.jsonl \
       "$d"/first_order_starts_finest*.jsonl)
+[[ ! -s $d/sweeps200_starts_a.jsonl ]] ||
+  independent_starts_tables "(iv l) Flock scene with first_order and solver.max_sweeps = 200 (engine 99d7a5d)" "" \
+    <(cat "$d"/sweeps200_starts_[ab].jsonl "$d"/sweeps200_starts_*ns_[ab].jsonl) 6.25e-7
+[[ ! -s $d/sweeps1000_starts_a.jsonl ]] ||
+  independent_starts_tables "(iv l) Flock scene with first_order and solver.max_sweeps = 1000 (engine 99d7a5d)" "" \
+    <(cat "$d"/sweeps1000_starts_*.jsonl) 6.25e-7
+[[ ! -s $d/rods_sweeps200_starts_2500ns.jsonl ]] ||
+  independent_starts_tables "(iv l) The rods alone with first_order and solver.max_sweeps = 200 (engine 99d7a5d)" "" \
+    <(cat "$d"/rods_sweeps200_starts_*.jsonl) 6.25e-7
 [[ ! -s $d/toi_rods_starts.jsonl ]] ||
   independent_starts_tables "(iv k) The rods alone with time_of_impact (engine 99d7a5d)" "" \
     <(cat "$d/toi_rods_starts.jsonl" "$d"/toi_rods_starts_finest.jsonl)
