@@ -24,6 +24,7 @@
 # sweeps200_starts_1250ns_a sweeps200_starts_1250ns_b sweeps200_starts_625ns_a sweeps200_starts_625ns_b
 # symmetric_rod_sweeps200 sweeps200_starts_5000ns_a
 # sweeps200_starts_5000ns_b sweeps200_starts_312ns_a sweeps200_starts_312ns_b sweeps1000_starts_625ns_a
+# sweeps1000_starts_625ns_b
 # rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns
 # flock_solver tau tau_dt
 # (default:
@@ -513,11 +514,12 @@ for section in "${sections[@]}"; do
     sweeps200_starts_a | sweeps200_starts_b | sweeps1000_starts_a | sweeps1000_starts_b | \
       sweeps200_starts_1250ns_a | sweeps200_starts_1250ns_b | sweeps200_starts_625ns_a | \
       sweeps200_starts_625ns_b | sweeps200_starts_5000ns_a | sweeps200_starts_5000ns_b | \
-      sweeps200_starts_312ns_a | sweeps200_starts_312ns_b | sweeps1000_starts_625ns_a)  # (iv k,
-      # l): first_order_starts_2500ns with solver.max_sweeps = 200 or 1000 (sweeps<N>_*) at 2.5
-      # us, or 5 / 1.25 / 0.625 / 0.3125 us (*_5000ns_*, *_1250ns_*, *_625ns_*, *_312ns_*), seeds
-      # 1-80 (*_a) and 81-160 (*_b), at 0.3125 us and with 1000 sweeps at 0.625 us 1-40 (*_a) and
-      # 41-80 (*_b) (~5 / 8 / 15 / 30 / 30 CPU min each)
+      sweeps200_starts_312ns_a | sweeps200_starts_312ns_b | sweeps1000_starts_625ns_a | \
+      sweeps1000_starts_625ns_b)
+      # (iv k, l): first_order_starts_2500ns with solver.max_sweeps = 200 or 1000 (sweeps<N>_*)
+      # at 2.5 us, or 5 / 1.25 / 0.625 / 0.3125 us (*_5000ns_*, *_1250ns_*, *_625ns_*,
+      # *_312ns_*), seeds 1-80 (*_a) and 81-160 (*_b), at 0.3125 us and with 1000 sweeps at 0.625
+      # us 1-40 (*_a) and 41-80 (*_b) (~5 / 8 / 15 / 30 / 30 CPU min each)
       sweeps=${section#sweeps}; sweeps=${sweeps%%_*}
       dt=2.5e-6; [[ $section == *_1250ns_* ]] && dt=1.25e-6; [[ $section == *_625ns_* ]] && dt=6.25e-7
       [[ $section == *_5000ns_* ]] && dt=5e-6
