@@ -25,7 +25,7 @@
 # symmetric_rod_sweeps200 sweeps200_starts_5000ns_a
 # sweeps200_starts_5000ns_b sweeps200_starts_312ns_a sweeps200_starts_312ns_b sweeps1000_starts_625ns_a
 # sweeps1000_starts_625ns_b
-# rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns
+# rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns rod_sweeps
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -505,6 +505,11 @@ for section in "${sections[@]}"; do
         run symmetric_rod_sweeps200 rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
           --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
           --set solver.late_impacts=$late --set solver.max_sweeps=200; done; done ;;
+    rod_sweeps)  # (iv l): the rod section (one rod alone, 16 starts x 2 s) with solver.max_sweeps
+      # = 50 and 200 (~1 CPU min)
+      for sweeps in 50 200; do for dt in "${dts[@]}" 6.25e-7; do
+        run rod_sweeps rod --dt "$dt" --seeds 1:16 --seconds 2 --transient 0.2 \
+          --set solver.max_sweeps=$sweeps; done; done ;;
     rods_sweeps200_starts_2500ns | rods_sweeps200_starts_625ns)  # (iv l): the rods alone (Phi_b
       # = 0) with solver.max_sweeps = 200 at 2.5 and 0.625 us, seeds 1-80 (~3 and ~13 CPU min)
       dt=2.5e-6; [[ $section == *_625ns ]] && dt=6.25e-7
