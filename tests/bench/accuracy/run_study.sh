@@ -25,7 +25,8 @@
 # symmetric_rod_sweeps200 sweeps200_starts_5000ns_a
 # sweeps200_starts_5000ns_b sweeps200_starts_312ns_a sweeps200_starts_312ns_b sweeps1000_starts_625ns_a
 # sweeps1000_starts_625ns_b
-# rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns rod_sweeps
+# rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns rod_sweeps soft_starts_2500ns
+# soft_starts_625ns_a soft_starts_625ns_b
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -505,6 +506,15 @@ for section in "${sections[@]}"; do
         run symmetric_rod_sweeps200 rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
           --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
           --set solver.late_impacts=$late --set solver.max_sweeps=200; done; done ;;
+    soft_starts_2500ns | soft_starts_625ns_a | soft_starts_625ns_b)  # (iv l): the flock's starts
+      # with solver.rod_plate_contact = soft (its defaults) at 2.5 us (seeds 1-80) and 0.625 us
+      # (1-40, 41-80) (~15 and ~25 CPU min each)
+      dt=2.5e-6 first=1 count=80
+      [[ $section == soft_starts_625ns_* ]] && dt=6.25e-7 count=40
+      [[ $section == *_b ]] && first=41
+      for ((seed = first; seed < first + count; ++seed)); do
+        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
+          --transient 0.3 --set solver.rod_plate_contact=soft; done ;;
     rod_sweeps)  # (iv l): the rod section (one rod alone, 16 starts x 2 s) with solver.max_sweeps
       # = 50 and 200 (~1 CPU min)
       for sweeps in 50 200; do for dt in "${dts[@]}" 6.25e-7; do
