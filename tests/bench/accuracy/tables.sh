@@ -433,6 +433,9 @@ escape_table() {
 [[ ! -s $d/rods_sweeps200_starts_2500ns.jsonl ]] ||
   independent_starts_tables "(iv l) The rods alone with first_order and solver.max_sweeps = 200 (engine 99d7a5d)" "" \
     <(cat "$d"/rods_sweeps200_starts_*.jsonl) 6.25e-7
+[[ ! -s $d/soft_starts_2500ns.jsonl ]] ||
+  independent_starts_tables "(iv l) Flock scene with the soft rod-plate contact (engine d8cc8a6)" "" \
+    <(cat "$d"/soft_starts_*.jsonl) 6.25e-7
 [[ ! -s $d/toi_rods_starts.jsonl ]] ||
   independent_starts_tables "(iv k) The rods alone with time_of_impact (engine 99d7a5d)" "" \
     <(cat "$d/toi_rods_starts.jsonl" "$d"/toi_rods_starts_finest.jsonl)
