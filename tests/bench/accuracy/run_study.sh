@@ -26,7 +26,7 @@
 # sweeps200_starts_5000ns_b sweeps200_starts_312ns_a sweeps200_starts_312ns_b sweeps1000_starts_625ns_a
 # sweeps1000_starts_625ns_b
 # rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns rod_sweeps soft_starts_2500ns
-# soft_starts_625ns_a soft_starts_625ns_b
+# soft_starts_625ns_a soft_starts_625ns_b late_long_sweeps200_a late_long_sweeps200_b
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -148,6 +148,13 @@ for section in "${sections[@]}"; do
         ((seed > 2)) && [[ $dt == 6.25e-7 || $dt == 3.125e-7 ]] && continue
         run late_long flock --independent --dt "$dt" --seeds $seed:$seed --seconds 32 --transient 0 \
           --block 0.5 --set beads.area_fraction=0; done; done ;;
+    late_long_sweeps200_a | late_long_sweeps200_b)  # (iv l): late_long's rods alone at 2.5 us
+      # with solver.max_sweeps = 200, 16 s, seeds 1-2 (a) and 3-4 (b) (~3 CPU min each)
+      first=1; [[ $section == *_b ]] && first=3
+      for ((seed = first; seed < first + 2; ++seed)); do
+        run "$section" flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 --set solver.max_sweeps=200
+      done ;;
     late_long_finest)  # (iv f): late_long's rods alone at 0.15625 us, seeds 1-2, 16 s (where
       # 0.3125 us has settled; ~17 CPU min at 74a1370)
       for ((seed = 1; seed <= 2; ++seed)); do
