@@ -20,13 +20,10 @@
 # toi_starts toi_starts_fine toi_rods_starts toi_starts_finest first_order_starts_finest
 # toi_starts_finest_more first_order_starts_finest_more toi_rods_starts_finest
 # first_order_starts_2500ns first_order_starts_1250ns symmetric_rod symmetric_rod_soft
-# symmetric_rod_sweeps sweeps200_starts_a sweeps200_starts_b sweeps1000_starts_a sweeps1000_starts_b
-# sweeps200_starts_1250ns_a sweeps200_starts_1250ns_b sweeps200_starts_625ns_a sweeps200_starts_625ns_b
-# symmetric_rod_sweeps200 sweeps200_starts_5000ns_a
-# sweeps200_starts_5000ns_b sweeps200_starts_312ns_a sweeps200_starts_312ns_b sweeps1000_starts_625ns_a
-# sweeps1000_starts_625ns_b
-# rods_sweeps200_starts_2500ns rods_sweeps200_starts_625ns rod_sweeps soft_starts_2500ns
-# soft_starts_625ns_a soft_starts_625ns_b late_long_sweeps200_a late_long_sweeps200_b
+# symmetric_rod_sweeps symmetric_rod_sweeps200 sweeps200_starts_{a,b} sweeps1000_starts_{a,b}
+# sweeps200_starts_{5000,1250,625,312}ns_{a,b} sweeps1000_starts_625ns_{a,b}
+# rods_sweeps200_starts_{2500,625}ns rod_sweeps soft_starts_2500ns soft_starts_625ns_{a,b}
+# late_long_sweeps200_{a,b}
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -52,11 +49,23 @@ dts=(2e-5 1e-5 5e-6 2.5e-6 1.25e-6)
 # 0.1 /mm, with --transient 7)
 lone_rod=(--set beads.area_fraction=0 --set box.L=4 --set rods.area_fraction=0.0127)
 tail_first_start=(--transient-set time.dt=3.125e-7 --transient-set noise.eps=0.1)
+# (iv k): a rod of 13 equal spheres (no polarity; the test
+# SingleParticle.RodOfEqualSpheresHasNoDirection), 8 starts of 1 s from rest
+symmetric_rod=(--seeds 1:8 --seconds 1 --transient 0 --set 'rod.sphere_counts=[13]'
+  --set 'rod.sphere_diameters=[1.1]')
 
 run() {  # run SECTION ARGS...: one measurement, appended to data/SECTION.jsonl
   local section=$1; shift
   echo "[$(date -u +%H:%M:%S)] $section: $* (load: $(cut -d' ' -f1-3 /proc/loadavg))" >&2
   "$bin" "$@" | jq -c --arg load "$(cut -d' ' -f1-3 /proc/loadavg)" '. + {load: $load}' >> "$data/$section.jsonl"
+}
+
+starts() {  # starts SECTION DT FIRST LAST ARGS...: (iv e)'s protocol for seeds FIRST-LAST, each
+  # its own random start, 0.3 s transient and 0.5 s measured
+  local section=$1 dt=$2 first=$3 last=$4 seed; shift 4
+  for ((seed = first; seed <= last; ++seed)); do
+    run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 --transient 0.3 "$@"
+  done
 }
 
 for section in "${sections[@]}"; do
@@ -455,14 +464,9 @@ for section in "${sections[@]}"; do
         --block 2 --set box.L=10 --set initial.type=aligned "${n25[@]}"
       run soft_newton_n25 flock --independent --dt 2.5e-6 --seeds 1:1 --seconds 8 --transient 0 \
         --block 1 "${n25[@]}" ;;
-    toi_starts)  # (iv k): flock_dt_starts_in_time's protocol at 5 us, seeds 1-160 (~10 CPU min)
-      for ((seed = 1; seed <= 160; ++seed)); do
-        run toi_starts flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
-    toi_starts_fine)  # (iv k): the same at 1.25 us (~23 CPU min)
-      for ((seed = 1; seed <= 160; ++seed)); do
-        run toi_starts_fine flock --independent --dt 1.25e-6 --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set solver.late_impacts=time_of_impact; done ;;
+    # (iv k): flock_dt_starts_in_time's protocol at 5 and 1.25 us, seeds 1-160 (~10 and ~23 CPU min)
+    toi_starts) starts "$section" 5e-6 1 160 --set solver.late_impacts=time_of_impact ;;
+    toi_starts_fine) starts "$section" 1.25e-6 1 160 --set solver.late_impacts=time_of_impact ;;
     toi_rods_starts)  # (iv k): the rods alone likewise at 5 and 1.25 us, seeds 1-160 (~6 CPU min)
       for ((seed = 1; seed <= 160; ++seed)); do for dt in 5e-6 1.25e-6; do
         run toi_rods_starts flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
@@ -474,83 +478,62 @@ for section in "${sections[@]}"; do
       # (*_more, ~30 min of one core)
       late=(); [[ $section == toi_* ]] && late=(--set solver.late_impacts=time_of_impact)
       first=1 last=40; [[ $section == *_more ]] && first=41 last=160
-      for ((seed = first; seed <= last; ++seed)); do
-        run "$section" flock --independent --dt 6.25e-7 --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 "${late[@]}"; done ;;
+      starts "$section" 6.25e-7 $first $last "${late[@]}" ;;
     toi_rods_starts_finest)  # (iv k): toi_rods_starts at 0.625 us, seeds 1-80 (~15 CPU min)
-      for ((seed = 1; seed <= 80; ++seed)); do
-        run toi_rods_starts_finest flock --independent --dt 6.25e-7 --seeds $seed:$seed \
-          --seconds 0.5 --transient 0.3 --set beads.area_fraction=0 \
-          --set solver.late_impacts=time_of_impact; done ;;
-    first_order_starts_2500ns | first_order_starts_1250ns)  # (iv k): flock_dt_starts_first_order's
-      # 2.5 and 1.25 us starts (seeds 1-160) again with the engine of the 0.625 us sets (~17 and
-      # ~28 CPU min)
-      dt=2.5e-6; [[ $section == *_1250ns ]] && dt=1.25e-6
-      for ((seed = 1; seed <= 160; ++seed)); do
-        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3; done ;;
-    symmetric_rod)  # (iv k): a rod of 13 equal spheres (no polarity; the test
-      # SingleParticle.RodOfEqualSpheresHasNoDirection at the default) with both schemes at 5, 2.5
-      # and 1.25 us, seeds 1-8, 1 s from rest (~1 CPU min)
+      starts toi_rods_starts_finest 6.25e-7 1 80 --set beads.area_fraction=0 \
+        --set solver.late_impacts=time_of_impact ;;
+    # (iv k): flock_dt_starts_first_order's 2.5 and 1.25 us starts again with the engine of the
+    # 0.625 us sets (~17 and ~28 CPU min)
+    first_order_starts_2500ns) starts "$section" 2.5e-6 1 160 ;;
+    first_order_starts_1250ns) starts "$section" 1.25e-6 1 160 ;;
+    symmetric_rod)  # (iv k): both schemes at 5, 2.5 and 1.25 us (~1 CPU min)
       for late in time_of_impact first_order; do for dt in 5e-6 2.5e-6 1.25e-6; do
-        run symmetric_rod rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
-          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
-          --set solver.late_impacts=$late; done; done ;;
-    symmetric_rod_soft)  # (iv k): symmetric_rod with the soft rod-plate contact at 5, 2.5 and
-      # 1.25 us (~2 CPU min)
+        run symmetric_rod rod --dt "$dt" "${symmetric_rod[@]}" --set solver.late_impacts=$late
+      done; done ;;
+    symmetric_rod_soft)  # (iv k): with the soft rod-plate contact at 5, 2.5 and 1.25 us (~2 CPU min)
       for dt in 5e-6 2.5e-6 1.25e-6; do
-        run symmetric_rod_soft rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
-          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
+        run symmetric_rod_soft rod --dt "$dt" "${symmetric_rod[@]}" \
           --set solver.rod_plate_contact=soft --set solver.rod_plate_contact_time=2e-5; done ;;
-    symmetric_rod_sweeps)  # (iv k): symmetric_rod with solver.max_sweeps = 100 and 500 (~1 CPU min)
+    symmetric_rod_sweeps)  # (iv k): with solver.max_sweeps = 100 and 500 (~1 CPU min)
       for sweeps in 100 500; do for late in first_order time_of_impact; do for dt in 2.5e-6 1.25e-6; do
-        run symmetric_rod_sweeps rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
-          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
+        run symmetric_rod_sweeps rod --dt "$dt" "${symmetric_rod[@]}" \
           --set solver.late_impacts=$late --set solver.max_sweeps=$sweeps; done; done; done ;;
-    symmetric_rod_sweeps200)  # (iv l): symmetric_rod with solver.max_sweeps = 200 (the default
-      # since d8cc8a6) at 5, 2.5 and 1.25 us (~1 CPU min)
+    symmetric_rod_sweeps200)  # (iv l): with solver.max_sweeps = 200 (the default since d8cc8a6)
+      # at 5, 2.5 and 1.25 us (~1 CPU min)
       for late in first_order time_of_impact; do for dt in 5e-6 2.5e-6 1.25e-6; do
-        run symmetric_rod_sweeps200 rod --dt "$dt" --seeds 1:8 --seconds 1 --transient 0 \
-          --set 'rod.sphere_counts=[13]' --set 'rod.sphere_diameters=[1.1]' \
+        run symmetric_rod_sweeps200 rod --dt "$dt" "${symmetric_rod[@]}" \
           --set solver.late_impacts=$late --set solver.max_sweeps=200; done; done ;;
-    soft_starts_2500ns | soft_starts_625ns_a | soft_starts_625ns_b)  # (iv l): the flock's starts
-      # with solver.rod_plate_contact = soft (its defaults) at 2.5 us (seeds 1-80) and 0.625 us
-      # (1-40, 41-80) (~15 and ~25 CPU min each)
-      dt=2.5e-6 first=1 count=80
-      [[ $section == soft_starts_625ns_* ]] && dt=6.25e-7 count=40
-      [[ $section == *_b ]] && first=41
-      for ((seed = first; seed < first + count; ++seed)); do
-        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set solver.rod_plate_contact=soft; done ;;
+    # (iv l): the flock's starts with solver.rod_plate_contact = soft (its defaults) at 2.5 us and
+    # 0.625 us (~15 and ~25 CPU min each)
+    soft_starts_2500ns) starts "$section" 2.5e-6 1 80 --set solver.rod_plate_contact=soft ;;
+    soft_starts_625ns_a) starts "$section" 6.25e-7 1 40 --set solver.rod_plate_contact=soft ;;
+    soft_starts_625ns_b) starts "$section" 6.25e-7 41 80 --set solver.rod_plate_contact=soft ;;
     rod_sweeps)  # (iv l): the rod section (one rod alone, 16 starts x 2 s) with solver.max_sweeps
       # = 50 and 200 (~1 CPU min)
       for sweeps in 50 200; do for dt in "${dts[@]}" 6.25e-7; do
         run rod_sweeps rod --dt "$dt" --seeds 1:16 --seconds 2 --transient 0.2 \
           --set solver.max_sweeps=$sweeps; done; done ;;
-    rods_sweeps200_starts_2500ns | rods_sweeps200_starts_625ns)  # (iv l): the rods alone (Phi_b
-      # = 0) with solver.max_sweeps = 200 at 2.5 and 0.625 us, seeds 1-80 (~3 and ~13 CPU min)
+    # (iv l): the rods alone (Phi_b = 0) with solver.max_sweeps = 200 (~3 and ~13 CPU min)
+    rods_sweeps200_starts_2500ns | rods_sweeps200_starts_625ns)
       dt=2.5e-6; [[ $section == *_625ns ]] && dt=6.25e-7
-      for ((seed = 1; seed <= 80; ++seed)); do
-        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set beads.area_fraction=0 --set solver.max_sweeps=200; done ;;
-    sweeps200_starts_a | sweeps200_starts_b | sweeps1000_starts_a | sweeps1000_starts_b | \
-      sweeps200_starts_1250ns_a | sweeps200_starts_1250ns_b | sweeps200_starts_625ns_a | \
-      sweeps200_starts_625ns_b | sweeps200_starts_5000ns_a | sweeps200_starts_5000ns_b | \
-      sweeps200_starts_312ns_a | sweeps200_starts_312ns_b | sweeps1000_starts_625ns_a | \
-      sweeps1000_starts_625ns_b)
-      # (iv k, l): first_order_starts_2500ns with solver.max_sweeps = 200 or 1000 (sweeps<N>_*)
-      # at 2.5 us, or 5 / 1.25 / 0.625 / 0.3125 us (*_5000ns_*, *_1250ns_*, *_625ns_*,
-      # *_312ns_*), seeds 1-80 (*_a) and 81-160 (*_b), at 0.3125 us and with 1000 sweeps at 0.625
-      # us 1-40 (*_a) and 41-80 (*_b) (~5 / 8 / 15 / 30 / 30 CPU min each)
-      sweeps=${section#sweeps}; sweeps=${sweeps%%_*}
-      dt=2.5e-6; [[ $section == *_1250ns_* ]] && dt=1.25e-6; [[ $section == *_625ns_* ]] && dt=6.25e-7
-      [[ $section == *_5000ns_* ]] && dt=5e-6
-      count=80; [[ $section == *_312ns_* ]] && dt=3.125e-7 count=40
-      [[ $section == sweeps1000_*_625ns_* ]] && count=40
-      first=1; [[ $section == *_b ]] && first=$((count + 1))
-      for ((seed = first; seed < first + count; ++seed)); do
-        run "$section" flock --independent --dt "$dt" --seeds $seed:$seed --seconds 0.5 \
-          --transient 0.3 --set solver.max_sweeps="$sweeps"; done ;;
+      starts "$section" "$dt" 1 80 --set beads.area_fraction=0 --set solver.max_sweeps=200 ;;
+    # (iv k, l): first_order_starts_2500ns with the Gauss-Seidel cap solver.max_sweeps set: section,
+    # dt, seeds, cap (~5 / 8 / 15 / 30 / 30 CPU min per 80 starts at 5 / 2.5 / 1.25 / 0.625 /
+    # 0.3125 us)
+    sweeps200_starts_a) starts "$section" 2.5e-6 1 80 --set solver.max_sweeps=200 ;;
+    sweeps200_starts_b) starts "$section" 2.5e-6 81 160 --set solver.max_sweeps=200 ;;
+    sweeps1000_starts_a) starts "$section" 2.5e-6 1 80 --set solver.max_sweeps=1000 ;;
+    sweeps1000_starts_b) starts "$section" 2.5e-6 81 160 --set solver.max_sweeps=1000 ;;
+    sweeps200_starts_5000ns_a) starts "$section" 5e-6 1 80 --set solver.max_sweeps=200 ;;
+    sweeps200_starts_5000ns_b) starts "$section" 5e-6 81 160 --set solver.max_sweeps=200 ;;
+    sweeps200_starts_1250ns_a) starts "$section" 1.25e-6 1 80 --set solver.max_sweeps=200 ;;
+    sweeps200_starts_1250ns_b) starts "$section" 1.25e-6 81 160 --set solver.max_sweeps=200 ;;
+    sweeps200_starts_625ns_a) starts "$section" 6.25e-7 1 80 --set solver.max_sweeps=200 ;;
+    sweeps200_starts_625ns_b) starts "$section" 6.25e-7 81 160 --set solver.max_sweeps=200 ;;
+    sweeps1000_starts_625ns_a) starts "$section" 6.25e-7 1 40 --set solver.max_sweeps=1000 ;;
+    sweeps1000_starts_625ns_b) starts "$section" 6.25e-7 41 80 --set solver.max_sweeps=1000 ;;
+    sweeps200_starts_312ns_a) starts "$section" 3.125e-7 1 40 --set solver.max_sweeps=200 ;;
+    sweeps200_starts_312ns_b) starts "$section" 3.125e-7 41 80 --set solver.max_sweeps=200 ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)

@@ -145,12 +145,12 @@ tau_tables() {
 
 # Tables of a set of fully independent realisations (flock --independent): per seed its own random
 # start, transient and measurement. Arguments: heading, file for the plot data ('' for none), file of
-# JSON lines.
+# JSON lines, and the reference time step in s (default 1.25e-6; it must be one of the file's).
 independent_starts_tables() {
   local heading=$1 plot=$2 input=$3 ref=${4:-1.25e-6} starts
   # Fully independent realisations (flock --independent): per seed its own random start, transient
   # and measurement (flock_dt_starts: 5, 2.5, 1.25 us; flock_dt_starts_fine: 0.625 us, if run).
-  # Mean and s.e. over the seeds per dt; differences to 1.25 us with the s.e. of
+  # Mean and s.e. over the seeds per dt; differences to the reference dt with the s.e. of
   # the difference of two independent means, sqrt(se^2 + se_ref^2), and a 95 % interval
   # diff +- t * se with Student's t at Welch's degrees of freedom (Cornish-Fisher expansion).
   starts=$(jq -s -c "$MS"'
