@@ -39,10 +39,6 @@
 namespace rodbead {
 
 inline constexpr int kMaxImpactsPerStep = 8;
-// Sphere-plate gaps (mm) within this of closing at an impact's time take part in that impact:
-// 1e4 times the round-off of a sphere's height (~1e-16 mm), 3e5 times less than the height
-// difference of neighbouring spheres of a rod tilted by 1e-6 rad.
-inline constexpr double kSimultaneousGap = 1e-5;
 
 struct RodImpactScratch {
   // Per rod, what its contacts this step are: none; plate contacts, all approaching too slowly
