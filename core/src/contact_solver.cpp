@@ -69,6 +69,7 @@
 // towards zero.
 #include "contact_solver.hpp"
 #include "islands.hpp"
+#include "random.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -364,9 +365,10 @@ bool solve_lone_contact(const BodyPair& bodies, ContactConstraint& c, bool resti
 }
 
 // Sweeps one island's constraints (indices [begin, end) of ws.island_order) until no update
-// changes a contact velocity by more than the tolerance, or the cap; returns the sweeps used.
+// changes a contact velocity by more than the tolerance, or the cap, the first sweep backwards
+// if `backward_first`; returns the sweeps used.
 int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::size_t end,
-                 bool restitution) {
+                 bool restitution, bool backward_first) {
   if (end - begin == 1) {
     ContactConstraint& c = ws.constraints[std::size_t(ws.island_order[begin])];
     if (solve_lone_contact(bodies_of(ws, c), c, restitution))
@@ -379,8 +381,9 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
     double change = 0;
     // Symmetric Gauss-Seidel: alternate the direction of the sweep, so that the order in which
     // simultaneous contacts are visited biases neither end of a body.
+    const bool forward = (sweep % 2 == 1) != backward_first;
     for (std::size_t i = 0; i < end - begin; ++i) {
-      const std::size_t k = sweep % 2 ? begin + i : end - 1 - i;
+      const std::size_t k = forward ? begin + i : end - 1 - i;
       change = std::max(change, solve_contact(ws, ws.constraints[ws.island_order[k]], restitution));
     }
     if (change <= m.velocity_tolerance)
@@ -389,9 +392,33 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
   return m.max_sweeps;
 }
 
+// Whether an island with a rod starts its sweeps backwards: a fair coin keyed by (seed, the
+// island's lowest rod id, step and phase). The sweeps of a rod's plate contacts often stop short
+// of convergence or at one of several solutions (up to 13 contacts of one rigid body on a plate,
+// whose K has rank 3; docs/ACCURACY.md (iv m)), and where they stop depends on which end of the
+// rod was visited first: always forwards, from the tail, a rod of equal spheres drifted along its
+// axis at 0.10 mm/s with late_impacts = time_of_impact and -0.14 mm/s with first_order at rod-plate
+// e = 0.5. The coin leaves each solve's answer as arbitrary as the rigid model leaves it, and takes
+// its sign away. Islands of beads alone keep forwards first (no end to favour).
+bool starts_backwards(const Model& m, const State& s, const SolverWorkspace& ws, std::size_t begin,
+                      std::size_t end, bool restitution) {
+  int rod = -1;
+  for (std::size_t k = begin; k < end; ++k) {
+    const ContactConstraint& c = ws.constraints[std::size_t(ws.island_order[k])];
+    for (const int body : {c.a, c.b})
+      if (body >= 0 && is_rod(m, ws.bodies[std::size_t(body)].body) &&
+          (rod < 0 || ws.bodies[std::size_t(body)].body < rod))
+        rod = ws.bodies[std::size_t(body)].body;
+  }
+  if (rod < 0 || end - begin < 2)
+    return false;
+  const std::uint64_t counter = 2 * std::uint64_t(s.step) + (restitution ? 1 : 0);
+  return random_words(m.seed, RandomStream::sweep_order, std::uint64_t(rod), counter)[0] & 1u;
+}
+
 // Islands are independent (they share no body), so each is swept to its own convergence; the
 // sweep count reported is the largest over islands.
-int run_sweeps(const Model& m, SolverWorkspace& ws, bool restitution) {
+int run_sweeps(const Model& m, const State& s, SolverWorkspace& ws, bool restitution) {
   int most = 0;
   for (std::size_t k = 0; k < ws.island_order.size();) {
     const int island = ws.bodies[ws.constraints[ws.island_order[k]].a].island;
@@ -401,7 +428,8 @@ int run_sweeps(const Model& m, SolverWorkspace& ws, bool restitution) {
            ws.bodies[ws.constraints[ws.island_order[end]].a].island == island)
       impact |= ws.constraints[ws.island_order[end++]].restitution_target > 0;
     if (!restitution || impact)
-      most = std::max(most, sweep_island(m, ws, k, end, restitution));
+      most = std::max(most, sweep_island(m, ws, k, end, restitution,
+                                         starts_backwards(m, s, ws, k, end, restitution)));
     k = end;
   }
   return most;
@@ -673,7 +701,7 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
     b.island = find_root(ws.island_parent, b.island);
   order_by_island(ws);
 
-  report.sweeps = std::max(report.sweeps, run_sweeps(m, ws, false));
+  report.sweeps = std::max(report.sweeps, run_sweeps(m, s, ws, false));
   for (auto& b : ws.bodies) {
     b.v_compressed = b.v;
     b.w_compressed = b.w;
@@ -681,7 +709,7 @@ SolveReport solve_contacts(const Model& m, State& s, std::vector<Contact>& conta
   const bool any_impact = std::any_of(ws.constraints.begin(), ws.constraints.end(),
                                       [](const auto& c) { return c.restitution_target > 0; });
   if (any_impact) { // without one, phase 2 changed nothing and there is no energy to guard
-    report.sweeps += run_sweeps(m, ws, true);
+    report.sweeps += run_sweeps(m, s, ws, true);
     report.energy_clamps = guard_energy(m, s, ws, wall_v);
   }
   report.coulomb_fallbacks = ws.lone_fallbacks;

@@ -8,7 +8,7 @@
 
 namespace rodbead {
 
-enum class RandomStream : std::uint64_t { plate_noise = 1, initial_condition = 2 };
+enum class RandomStream : std::uint64_t { plate_noise = 1, initial_condition = 2, sweep_order = 3 };
 
 // Four 64-bit words for (seed, stream, id, counter).
 inline r123::Philox4x64::ctr_type random_words(std::uint64_t seed, RandomStream stream,

@@ -52,7 +52,6 @@ Root contact_time(const Model& m, const RodMotion& rod, double t0, double t1, do
 struct NextImpact {
   bool found = false;
   double time = 0;
-  SpherePlate plate{0, 0};
 };
 
 NextImpact next_impact(const Model& m, const RodMotion& rod, double t0, double t1) {
@@ -73,7 +72,7 @@ NextImpact next_impact(const Model& m, const RodMotion& rod, double t0, double t
       if (!(-root.rate > m.restitution_threshold))
         return {}; // resting
       if (!next.found || root.time < next.time)
-        next = {true, root.time, p};
+        next = {true, root.time};
     }
   }
   return next;
@@ -131,9 +130,21 @@ void solve_at(const Model& m, State& s, double t, InTime& in) {
   s.work.noise_draws += apply_plate_noise(m, s, contacts, in.solver.approach_speed, in.noise);
 }
 
-// The impact of sphere-plate `p` of rod r (in state) at time t, a contact alone.
-void solve_impact(const Model& m, State& s, std::size_t r, SpherePlate p, double t, InTime& in) {
-  in.scratch.one.assign(1, rod_plate_contact(m, s, r, p, t, 0.0));
+// The impact of rod r (in state) at time t, the earliest root of one of its sphere-plate gaps:
+// that contact, with every other sphere-plate contact of the rod that is approaching and within
+// kSimultaneousGap of closing then (landing at the same time to within round-off), solved
+// together as one simultaneous impact.
+void solve_impact(const Model& m, State& s, std::size_t r, double t, InTime& in) {
+  const RodMotion rod = rod_motion(s, r);
+  in.scratch.one.clear();
+  for (int k = 0; k < int(m.rod.radius.size()); ++k)
+    for (const double side : {1.0, -1.0}) {
+      if (side < 0 && !m.lid)
+        continue;
+      const SpherePlate p{k, side};
+      if (plate_gap(m, rod, t, p) <= kSimultaneousGap && plate_gap_rate(m, rod, t, p) < 0)
+        in.scratch.one.push_back(rod_plate_contact(m, s, r, p, t, 0.0));
+    }
   solve_at(m, s, t, in);
   ++s.work.rod_impacts_in_time;
 }
@@ -172,7 +183,7 @@ bool redo_step(const Model& m, State& s, std::size_t r, InTime& in) {
       if (!next.found)
         break;
       set_rod_motion(s, r, fly_rod(m, rod, next.time - t));
-      solve_impact(m, s, r, next.plate, next.time, in);
+      solve_impact(m, s, r, next.time, in);
       rod = rod_motion(s, r);
       t = next.time;
       ++impacts;

@@ -15,9 +15,10 @@
 //      its root to 1e-14 mm; the earliest root is the next impact;
 //   3. that impact is solved at that pose, against the plate's velocity then, by the solver's
 //      own law for a contact alone (contact_solver.cpp: exact Coulomb, restitution, energy
-//      guard), and gets its noise kick (plate_noise.hpp); the search goes on from that time, up
-//      to kMaxImpactsPerStep impacts per step (WorkCounters::rod_impact_caps counts the steps
-//      that reach it);
+//      guard), together with any other sphere landing at the same time to within round-off
+//      (kSimultaneousGap), and gets its noise kick (plate_noise.hpp); the search goes on from that
+//      time, up to kMaxImpactsPerStep impacts per step (WorkCounters::rod_impact_caps counts the
+//      steps that reach it);
 //   4. a segment in which a sphere is in resting (sustained) contact, already on its plate at
 //      the start or reaching it slower than the restitution threshold, is not searched further:
 //      the rod flies to its end, where all its contacts are solved together as the end-of-step
@@ -39,6 +40,14 @@
 namespace rodbead {
 
 inline constexpr int kMaxImpactsPerStep = 8;
+// Sphere-plate gaps (mm) within this of closing at an impact's time take part in that impact:
+// impacts simultaneous to within round-off (a sphere's height is known to ~1e-16 mm; the root to
+// 1e-14 mm), as a flat rod's spheres of one radius land, are one simultaneous impact, as the
+// rigid model has it, not an order picked by the sphere index (which drove a rod of equal spheres
+// started flat along its axis at 0.05 mm/s at 5 us, docs/ACCURACY.md (iv m)). Far below any
+// physical tilt: neighbouring spheres of a rod tilted by 1e-9 rad differ by 3e-10 mm. A wider
+// window is a model change (10 nm stops a lone rod started flat from ever propelling, (iv m)).
+inline constexpr double kSimultaneousGap = 1e-12;
 
 struct RodImpactScratch {
   // Per rod, what its contacts this step are: none; plate contacts, all approaching too slowly

@@ -78,25 +78,37 @@ TEST(SingleParticle, RodMovesTowardsItsHead) {
 TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
   // Thirteen equal spheres: fore-aft symmetric, so no mean drive along the axis. Round-off and
   // the noise break the symmetry of a horizontal start, and such a rod can rock and creep either
-  // way; over eight starts the mean along-axis speed must vanish within its error, and every
-  // start must be slow next to the polar rod (12 mm/s). A flat rod's 13 plate contacts form one
-  // Gauss-Seidel island: stopped at a cap it did not reach convergence in (solver.max_sweeps 50,
-  // the default until 2026-12-24), the sweep leaves an asymmetric iterate and the rod drifts at
-  // 0.0086 +- 0.00002 mm/s at 2.5 us and 0.053 +- 0.002 at 1.25 us (docs/ACCURACY.md (iv k); this
-  // test with max_sweeps 50 fails at both steps). Measured at the default 200 sweeps: 1.2e-6 and
-  // 0.9e-6 mm/s, every start below 1e-5 mm/s.
-  for (const double dt : {2.5e-6, 1.25e-6}) {
+  // way; over eight starts the mean along-axis speed must vanish within its error (3 s.e. + 0.002
+  // mm/s), and every start must be slow next to the polar rod (12 mm/s).
+  // - first_order: a flat rod's 13 plate contacts form one Gauss-Seidel island, and the rod
+  //   bounces flat: 1.2e-6 and 0.9e-6 mm/s at 2.5 and 1.25 us, every start below 1e-5 mm/s, so
+  //   each start must stay below 0.01 mm/s. Stopped at a cap it did not reach convergence in
+  //   (solver.max_sweeps 50, the default until 2026-12-24), the sweep left an asymmetric iterate
+  //   and the rod drifted at 0.0086 and 0.053 mm/s (docs/ACCURACY.md (iv k); fails here).
+  // - time_of_impact (the default): each landing is taken in time, one sphere after another, and
+  //   the rod rocks: single starts creep at up to 0.06 mm/s either way, so each start must stay
+  //   below 0.1 mm/s (120 times below the polar rod). With every rod island swept forwards first
+  //   (before 2026-12-24, docs/ACCURACY.md (iv m)) the mean was 0.134 +- 0.010 mm/s at 5 us and
+  //   every start drifted the same way (fails here).
+  struct Case {
+    const char* late_impacts;
+    double dt, bound_per_start; // s, mm/s
+  };
+  for (const Case c : {Case{"time_of_impact", 5e-6, 0.1}, Case{"time_of_impact", 2.5e-6, 0.1},
+                       Case{"time_of_impact", 1.25e-6, 0.1}, Case{"first_order", 2.5e-6, 0.01},
+                       Case{"first_order", 1.25e-6, 0.01}}) {
     std::vector<double> speeds;
     for (std::uint64_t seed = 1; seed <= 8; ++seed)
       speeds.push_back(run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}},
-                                {"time", {{"dt", dt}}}},
+                                {"time", {{"dt", c.dt}}},
+                                {"solver", {{"late_impacts", c.late_impacts}}}},
                                1.0, seed)
                            .speed_along_axis);
     const auto [mean, error] = mean_and_error(speeds);
-    std::printf("symmetric rod at dt = %g s: mean along-axis speed %.3g +- %.2g mm/s\n", dt, mean,
-                error);
-    EXPECT_LT(std::abs(mean), 3 * error + 0.002) << "dt = " << dt;
+    std::printf("symmetric rod, %s at dt = %g s: mean along-axis speed %.3g +- %.2g mm/s\n",
+                c.late_impacts, c.dt, mean, error);
+    EXPECT_LT(std::abs(mean), 3 * error + 0.002) << c.late_impacts << ", dt = " << c.dt;
     for (double v : speeds)
-      EXPECT_LT(std::abs(v), 0.01) << "dt = " << dt;
+      EXPECT_LT(std::abs(v), c.bound_per_start) << c.late_impacts << ", dt = " << c.dt;
   }
 }
