@@ -204,7 +204,8 @@ const std::vector<Key>& schema() {
        true,
        {},
        "s",
-       "time step (default: 2.5e-6 with rods, 5e-6 without; docs/ACCURACY.md)"},
+       "time step (default: 5e-6; 2.5e-6 with rods and rod_plate_contact = soft; "
+       "docs/ACCURACY.md)"},
       {"/time/duration", Kind::number, 1.0, 0, 1e7, true, {}, "s", "simulated time"},
       {"/time/output_interval",
        Kind::number,
@@ -254,14 +255,15 @@ const std::vector<Key>& schema() {
       {"/solver/neighbour_skin", Kind::number, 0.2, 0, 10, true, {}, "mm", "Verlet-list skin"},
       {"/solver/late_impacts",
        Kind::text,
-       "first_order",
+       nullptr,
        0,
        0,
        false,
        {"end_of_step", "first_order", "time_of_impact"},
        "",
        "a plate impact found at the end of its step is solved then, as it happened to first "
-       "order, or (a rod touching only the plates) at its root-found time (docs/physics.md)"},
+       "order, or (a rod touching only the plates) at its root-found time (default: "
+       "time_of_impact; first_order with rod_plate_contact = soft; docs/physics.md)"},
       {"/solver/rod_plate_substeps",
        Kind::integer,
        1,
@@ -542,17 +544,31 @@ void set_species(Model& m, const json& scene, const std::string& source) {
 }
 
 // The default time step is the largest that docs/ACCURACY.md's criterion (every observable within
-// two standard errors of its converged value) justifies for what the scene contains: the rods'
-// speed along their axis needs 2.5 us; beads alone pass from 20 us down, and keep 5 us, the
-// largest step at which the restitution threshold below is the model's and not the step's.
-constexpr double kRodStep = 2.5e-6;     // s
-constexpr double kBeadStep = 5e-6;      // s
-constexpr double kThresholdStep = 5e-6; // s
+// two standard errors of its converged value) justifies for what the scene contains: with the
+// rods' plate impacts solved at their own time (late_impacts = time_of_impact, the default) the
+// rods' speed along their axis passes at 5 us ((iv m)); with first_order it would need 0.625 us
+// ((iv l)); with the soft rod-plate contact 2.5 us ((iv l)). Beads alone pass from 20 us down,
+// and keep 5 us, the largest step at which the restitution threshold below is the model's and
+// not the step's.
+constexpr double kStep = 5e-6;                      // s
+constexpr double kSoftRodStep = 2.5e-6;             // s
+constexpr double kFirstOrderRodValidated = 6.25e-7; // s
+constexpr double kThresholdStep = 5e-6;             // s
 
 void set_stepping(Model& m, const json& scene, const std::string& source) {
-  const json::json_pointer dt("/time/dt");
-  m.dt = scene.contains(dt) ? scene.at(dt).get<double>() : m.rod_count ? kRodStep : kBeadStep;
+  const bool soft = scene.at("solver").at("rod_plate_contact") == "soft";
+  const json::json_pointer dt("/time/dt"), late("/solver/late_impacts");
+  m.dt = scene.contains(dt)    ? scene.at(dt).get<double>()
+         : m.rod_count && soft ? kSoftRodStep
+                               : kStep;
   m.scene[dt] = m.dt;
+  const std::string late_impacts = scene.contains(late) ? scene.at(late).get<std::string>()
+                                   : soft               ? "first_order"
+                                                        : "time_of_impact";
+  m.scene[late] = late_impacts;
+  m.late_impacts = late_impacts == "end_of_step"   ? LateImpacts::end_of_step
+                   : late_impacts == "first_order" ? LateImpacts::first_order
+                                                   : LateImpacts::time_of_impact;
   m.duration = num(scene, "/time/duration");
   m.output_interval = num(scene, "/time/output_interval");
   const double ratio = m.output_interval / m.dt;
@@ -567,10 +583,6 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   m.position_sweeps = scene.at("solver").at("position_sweeps").get<int>();
   m.velocity_tolerance = num(scene, "/solver/velocity_tolerance");
   m.neighbour_skin = num(scene, "/solver/neighbour_skin");
-  const std::string late = scene.at("solver").at("late_impacts");
-  m.late_impacts = late == "end_of_step"   ? LateImpacts::end_of_step
-                   : late == "first_order" ? LateImpacts::first_order
-                                           : LateImpacts::time_of_impact;
   m.rod_plate_substeps = scene.at("solver").at("rod_plate_substeps").get<int>();
   m.rod_plate_window = num(scene, "/solver/rod_plate_window");
   m.rod_plate_contact = scene.at("solver").at("rod_plate_contact") == "soft"
@@ -592,6 +604,10 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
     fail(source, "/solver/rod_plate_contact",
          "\"soft\" resolves rod-plate contacts in time itself; allowed with /solver/late_impacts "
          "other than \"time_of_impact\" and /solver/rod_plate_window = 0 only");
+  if (m.rod_plate_window > 0 && m.late_impacts == LateImpacts::time_of_impact)
+    fail(source, "/solver/rod_plate_window",
+         "a landing window needs /solver/late_impacts other than \"time_of_impact\", which "
+         "redoes a rod's landings in time without it; allowed 0 with \"time_of_impact\"");
   if (m.rod_plate_substeps > 1 && m.late_impacts != LateImpacts::time_of_impact)
     fail(source, "/solver/rod_plate_substeps",
          "sub-steps need /solver/late_impacts = \"time_of_impact\"; allowed 1 otherwise");
@@ -672,7 +688,12 @@ std::string time_step_caveat(const Model& m) {
   const bool rods = m.rod_count > 0;
   if (!rods && m.bead_count == 0)
     return "";
-  const double validated = rods ? kRodStep : kBedValidated;
+  const bool soft = m.rod_plate_contact == RodPlateContact::soft;
+  const bool in_time = m.late_impacts == LateImpacts::time_of_impact;
+  const double validated = !rods     ? kBedValidated
+                           : soft    ? kSoftRodStep
+                           : in_time ? kStep
+                                     : kFirstOrderRodValidated;
   // s: how long after a random start the rods' step is validated: the flock's first second ((iv
   // e)), a lone rod's first 2 s ((ii)); later the share tail first depends on the step ((iv f))
   const double validated_duration = m.rod_count > 1 ? 1.0 : 2.0;
@@ -681,31 +702,34 @@ std::string time_step_caveat(const Model& m) {
   if (m.dt > validated * (1 + 1e-9))
     out << "time.dt = " << m.dt * 1e6 << " us is above the " << validated * 1e6
         << " us validated for "
-        << (rods ? "rods (docs/ACCURACY.md (iv e)): at 5 us the rods' speed along their axis is ~8 "
-                   "% "
-                   "high, at 10 us most rods of the flock run tail first"
-                 : "beads (docs/ACCURACY.md (iii))");
+        << (!rods  ? "beads (docs/ACCURACY.md (iii))"
+            : soft ? "rods with the soft rod-plate contact (docs/ACCURACY.md (iv l))"
+            : in_time
+                ? "rods (docs/ACCURACY.md (iv m))"
+                : "rods with late_impacts other than time_of_impact (docs/ACCURACY.md (iv l)): "
+                  "with first_order the rods' speed along their axis is ~5 % high at 2.5 us and "
+                  "~9 % at 5 us");
   // One rod alone with its impacts in time and its sustained contact at <= 0.625 us: its long-time
   // state is what every finer step gives ((iv g))
-  const bool lone_rod_resolved = m.rod_count == 1 &&
-                                 m.late_impacts == LateImpacts::time_of_impact &&
-                                 m.dt / m.rod_plate_substeps <= 6.25e-7 * (1 + 1e-9);
+  const bool lone_rod_resolved =
+      m.rod_count == 1 && in_time && m.dt / m.rod_plate_substeps <= 6.25e-7 * (1 + 1e-9);
   // With the soft rod-plate contact the rods do not turn tail first ((iv j)).
-  const bool soft = m.rod_plate_contact == RodPlateContact::soft;
   if (rods && duration > validated_duration * (1 + 1e-9) && !lone_rod_resolved && !soft) {
     out << (out.tellp() > 0 ? "; " : "") << "a run of " << duration
         << " s with rods is longer than the " << validated_duration
         << " s after a random start that the rods' step is validated for: later the share of "
            "rods running tail first settles at a level that depends on the step at which "
-           "sustained rod-plate contact is solved (rods alone: 34 % at 5 us, 54 % at 2.5 us, 89 % "
-           "at 0.3125 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g)); with --set "
+           "sustained rod-plate contact is solved (rods alone: about 40 % with the default "
+           "time_of_impact at 5 us; with first_order 34 % at 5 us, 54 % at 2.5 us, 89 % at "
+           "0.3125 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g), (iv m)); with "
+           "--set "
            "solver.rod_plate_contact=soft they do not turn tail first (docs/ACCURACY.md (iv j))";
     if (m.rod_count > 1)
       out << "; in the flock the rods' heads stay aligned while the order of their motion falls "
              "with that share (docs/ACCURACY.md (iv h))";
     if (m.rod_count == 1)
-      out << "; for one rod alone, --set solver.late_impacts=time_of_impact --set "
-             "solver.rod_plate_substeps=8 at time.dt = 5e-6 gives what the finest steps give";
+      out << "; for one rod alone, --set solver.rod_plate_substeps=8 at time.dt = 5e-6 gives "
+             "what the finest steps give";
   }
   return out.str();
 }

@@ -27,7 +27,7 @@ Model falling_rod_model(double window) {
                      {"plates", {{"amplitude", 0.0}, {"lid", false}}},
                      {"materials", {{"rod_plate", {{"mu", 0.0}, {"e", 0.3}}}}},
                      {"noise", {{"eps", 0.0}}},
-                     {"solver", {{"rod_plate_window", window}}},
+                     {"solver", {{"rod_plate_window", window}, {"late_impacts", "first_order"}}},
                      {"time", {{"dt", 2.5e-7}, {"duration", 0.001}, {"output_interval", 0.001}}}});
 }
 

@@ -24,13 +24,15 @@ struct Start {
 };
 
 // One rod in an 18 mm periodic box (L = 4), the paper's plates and materials, random heading;
-// dt = 5 us, where a lone rod's speed is converged (docs/ACCURACY.md (ii)), not the 2.5 us that
-// scenes with rods default to for the collisions between rods.
+// dt = 5 us, where a lone rod's speed is converged (docs/ACCURACY.md (ii)), with first_order late
+// impacts, the scheme the values below were measured with (the default until 2026-12-24; the
+// default time_of_impact's lone rod: docs/ACCURACY.md (iv m)).
 Start run_start(double eps, std::uint64_t seed, double transient, double seconds, double sample) {
   const Model m = model_with({{"rods", {{"count", 1}}},
                               {"box", {{"L", 4}}},
                               {"seed", seed},
                               {"noise", {{"eps", eps}}},
+                              {"solver", {{"late_impacts", "first_order"}}},
                               {"time", {{"dt", 5e-6}}}});
   Simulator sim(m);
   const auto steps = [&](double t) { return std::int64_t(std::llround(t / m.dt)); };

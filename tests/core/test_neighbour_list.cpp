@@ -228,9 +228,12 @@ TEST(NeighbourList, PlateTestFollowsARodsTurn) {
   // tail sphere as a candidate: the contact is never found. It failed in the same way when the
   // spheres' plate tests were scheduled without the bound |s| |omega|^2 on their acceleration
   // about the rod's centre.)
+  // first_order: time_of_impact would redo the step of the impact and leave no contact at its
+  // end for the diagnostics to count.
   Model m = model_with({{"rods", {{"count", 1}}},
                         {"gravity", 0},
                         {"plates", {{"gap", 7.0}, {"amplitude", 0}}},
+                        {"solver", {{"late_impacts", "first_order"}}},
                         {"time", {{"dt", 2e-5}}}});
   m.check_schedule = true;
   m.neighbour_skin = 20; // no list rebuild (which tests every wall) over the turn

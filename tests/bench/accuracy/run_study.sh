@@ -23,12 +23,16 @@
 # symmetric_rod_sweeps symmetric_rod_sweeps200 sweeps200_starts_{a,b} sweeps1000_starts_{a,b}
 # sweeps200_starts_{5000,1250,625,312}ns_{a,b} sweeps1000_starts_625ns_{a,b}
 # rods_sweeps200_starts_{2500,625}ns rod_sweeps soft_starts_2500ns soft_starts_625ns_{a,b}
-# late_long_sweeps200_{a,b}
+# late_long_sweeps200_{a,b} toi_sweeps200_starts_{a,b} toi_rods_sweeps200_starts
+# ivm_starts_{a,b} ivm_rods_starts ivm_fo_625ns_{a,b} ivm_rod ivm_symmetric_rod ivm_late_long
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
 # soft*, toi*,
 # which are run by name).
+# Sections name the settings they study; where they leave one to the default, it is the default of
+# the engine in their meta file (until 2026-12-24 13:30 UTC: first_order at 2.5 us for rod scenes;
+# since: time_of_impact at 5 us). ivm_fo_625ns_b has not been run.
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -53,6 +57,9 @@ tail_first_start=(--transient-set time.dt=3.125e-7 --transient-set noise.eps=0.1
 # SingleParticle.RodOfEqualSpheresHasNoDirection), 8 starts of 1 s from rest
 symmetric_rod=(--seeds 1:8 --seconds 1 --transient 0 --set 'rod.sphere_counts=[13]'
   --set 'rod.sphere_diameters=[1.1]')
+# (iv m): late impacts in time with the Gauss-Seidel cap out of reach
+in_time_200=(--set solver.late_impacts=time_of_impact --set solver.max_sweeps=200)
+first_order_200=(--set solver.late_impacts=first_order --set solver.max_sweeps=200)
 
 run() {  # run SECTION ARGS...: one measurement, appended to data/SECTION.jsonl
   local section=$1; shift
@@ -534,6 +541,28 @@ for section in "${sections[@]}"; do
     sweeps1000_starts_625ns_b) starts "$section" 6.25e-7 41 80 --set solver.max_sweeps=1000 ;;
     sweeps200_starts_312ns_a) starts "$section" 3.125e-7 1 40 --set solver.max_sweeps=200 ;;
     sweeps200_starts_312ns_b) starts "$section" 3.125e-7 41 80 --set solver.max_sweeps=200 ;;
+    # (iv m): late impacts in time at 5 us with the cap out of reach (~6 CPU min per 80 starts),
+    # with the engine before (toi_sweeps200_*, 27dac02) and after (ivm_*, c248a32) rod islands'
+    # sweeps started in a random direction and landings simultaneous to round-off were taken
+    # together; ivm_fo_625ns_* the first_order reference with the later engine (~15 CPU min per 40)
+    toi_sweeps200_starts_a | ivm_starts_a) starts "$section" 5e-6 1 80 "${in_time_200[@]}" ;;
+    toi_sweeps200_starts_b | ivm_starts_b) starts "$section" 5e-6 81 160 "${in_time_200[@]}" ;;
+    toi_rods_sweeps200_starts | ivm_rods_starts)  # the rods alone likewise (~4 CPU min)
+      starts "$section" 5e-6 1 160 --set beads.area_fraction=0 "${in_time_200[@]}" ;;
+    ivm_fo_625ns_a) starts "$section" 6.25e-7 1 40 "${first_order_200[@]}" ;;
+    ivm_fo_625ns_b) starts "$section" 6.25e-7 41 80 "${first_order_200[@]}" ;;
+    ivm_rod)  # (iv m): the rod section (one rod alone, 16 starts x 2 s) with time_of_impact (~2 CPU min)
+      for dt in "${dts[@]}" 6.25e-7; do
+        run ivm_rod rod --dt "$dt" --seeds 1:16 --seconds 2 --transient 0.2 "${in_time_200[@]}"; done ;;
+    ivm_late_long)  # (iv m): late_long's rods alone with time_of_impact at 5 us, seeds 1-4, 16 s
+      # (~2 CPU min)
+      for ((seed = 1; seed <= 4; ++seed)); do
+        run ivm_late_long flock --independent --dt 5e-6 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 "${in_time_200[@]}"; done ;;
+    ivm_symmetric_rod)  # (iv m): the symmetric rod, both schemes, three steps, three rod-plate e
+      for e in 0.1 0 0.5; do for late in time_of_impact first_order; do for dt in 5e-6 2.5e-6 1.25e-6; do
+        run ivm_symmetric_rod rod --dt "$dt" "${symmetric_rod[@]}" --set solver.late_impacts=$late \
+          --set solver.max_sweeps=200 --set materials.rod_plate.e=$e; done; done; done ;;
     soft_cheap_seed2)  # (iv j): soft_cheap's rods alone and aligned flock at seed 2 (~10 CPU min)
       cheap=(--set solver.rod_plate_contact=soft --set solver.rod_plate_contact_substeps=50
         --set solver.rod_plate_contact_passes=2)

@@ -436,6 +436,24 @@ escape_table() {
 [[ ! -s $d/soft_starts_2500ns.jsonl ]] ||
   independent_starts_tables "(iv l) Flock scene with the soft rod-plate contact (engine d8cc8a6)" "" \
     <(cat "$d"/soft_starts_*.jsonl) 6.25e-7
+# (iv m): time_of_impact at 5 us against first_order's 0.625 and 0.3125 us of (iv l)
+[[ ! -s $d/toi_sweeps200_starts_a.jsonl ]] ||
+  independent_starts_tables "(iv m) Flock scene: time_of_impact at 5 us (engine 27dac02) against first_order (99d7a5d), max_sweeps 200" "" \
+    <(cat "$d"/toi_sweeps200_starts_[ab].jsonl "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/sweeps200_starts_312ns_[ab].jsonl) 6.25e-7
+[[ ! -s $d/ivm_starts_a.jsonl ]] ||
+  independent_starts_tables "(iv m) Flock scene: time_of_impact at 5 us (engine c248a32) against first_order (99d7a5d), max_sweeps 200" "" \
+    <(cat "$d"/ivm_starts_[ab].jsonl "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/sweeps200_starts_312ns_[ab].jsonl) 6.25e-7
+[[ ! -s $d/ivm_fo_625ns_a.jsonl ]] ||
+  independent_starts_tables "(iv m) Flock scene: first_order at 0.625 us with engine c248a32, against time_of_impact at 5 us (c248a32)" "" \
+    <(cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_fo_625ns_*.jsonl) 6.25e-7
+[[ ! -s $d/toi_rods_sweeps200_starts.jsonl ]] ||
+  independent_starts_tables "(iv m) The rods alone: time_of_impact at 5 us (engine 27dac02) against first_order at 0.625 us (99d7a5d)" "" \
+    <(cat "$d"/toi_rods_sweeps200_starts.jsonl "$d"/rods_sweeps200_starts_625ns.jsonl) 6.25e-7
+[[ ! -s $d/ivm_rods_starts.jsonl ]] ||
+  independent_starts_tables "(iv m) The rods alone: time_of_impact at 5 us (engine c248a32) against first_order at 0.625 us (99d7a5d)" "" \
+    <(cat "$d"/ivm_rods_starts.jsonl "$d"/rods_sweeps200_starts_625ns.jsonl) 6.25e-7
+[[ ! -s $d/ivm_late_long.jsonl ]] ||
+  late_tables "(iv m) The rods alone over 16 s from a random start (time_of_impact at 5 us, engine c248a32), 4 s columns" "$d/ivm_late_long.jsonl" 4
 [[ ! -s $d/toi_rods_starts.jsonl ]] ||
   independent_starts_tables "(iv k) The rods alone with time_of_impact (engine 99d7a5d)" "" \
     <(cat "$d/toi_rods_starts.jsonl" "$d"/toi_rods_starts_finest.jsonl)
