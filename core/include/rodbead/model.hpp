@@ -65,9 +65,9 @@ struct Model {
   double neighbour_skin = 0;        // mm
   // Plate impacts found at the end of their step: solved at the end of the step; as they
   // happened, to first order in the lateness (wall_impact, core/src/contact_solver.hpp; the
-  // default); or, for a rod touching nothing but the plates, at their own time
-  // (core/src/rod_impacts.hpp), the others to first order.
-  LateImpacts late_impacts = LateImpacts::first_order;
+  // default with the soft rod-plate contact); or, for a rod touching nothing but the plates, at
+  // their own time (core/src/rod_impacts.hpp), the others to first order (the default).
+  LateImpacts late_impacts = LateImpacts::time_of_impact;
   // With time_of_impact: the resting contacts of a rod touching only the plates are solved at
   // this many sub-steps of its step (core/src/rod_impacts.hpp); 1 = at the end of the step.
   int rod_plate_substeps = 1;
