@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "rodbead/simulator.hpp"
@@ -20,12 +21,27 @@ struct RodRun {
   double net_speed;        // mm/s, |net displacement| / time
 };
 
-RodRun run_rod(const nlohmann::json& patch, double seconds, std::uint64_t seed) {
+// A tilted start: the rod at rest flat on the base is tilted by up to 0.01 rad, lifted 0.05 mm
+// and given a spin of up to 1 rad/s about each axis, all drawn from the seed.
+void tilt(State& s, std::uint64_t seed) {
+  std::mt19937_64 draws(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vec3 axis = s.rods.axis[0];
+  axis.z() = 0.01 * u(draws);
+  s.rods.axis[0] = axis.normalized();
+  s.rods.position[0].z() += 0.05;
+  s.rods.angular_velocity[0] = Vec3(u(draws), u(draws), u(draws));
+}
+
+RodRun run_rod(const nlohmann::json& patch, double seconds, std::uint64_t seed,
+               bool tilted = false) {
   nlohmann::json scene = {{"rods", {{"count", 1}}}, {"box", {{"L", 4}}}, {"seed", seed}};
   if (!patch.is_null())
     scene.merge_patch(patch);
   const Model m = model_with(scene);
   Simulator sim(m);
+  if (tilted)
+    tilt(sim.mutable_state(), seed);
   const Vec3 start = sim.state().rods.position[0];
   const std::int64_t steps = std::int64_t(seconds / m.dt);
   double along = 0;
@@ -111,4 +127,33 @@ TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
     for (double v : speeds)
       EXPECT_LT(std::abs(v), c.bound_per_start) << c.late_impacts << ", dt = " << c.dt;
   }
+}
+
+TEST(SingleParticle, TiltedRodOfEqualSpheresHasNoDirection) {
+  // The rod of equal spheres from a tilted, spinning start (no exact ties at the first landing),
+  // at 5 us, both schemes, Table 1's rod-plate e and e = 0. Before 2026-12-24 (docs/ACCURACY.md
+  // (iv m)) the Gauss-Seidel sweeps of a rod's island always started at sphere 0, and
+  // time_of_impact took landings that tie exactly (a rod left lying flat) in sphere order: the
+  // rod drifted towards one end at 0.099 +- 0.012 mm/s (time_of_impact, e = 0.1), and at 0.60 +-
+  // 0.04 with the sweeps' start drawn but the ties in order (e = 0). Measured since: 0.009 +-
+  // 0.006 and -0.0005 +- 0.0015 (time_of_impact), -0.003 +- 0.005 and -0.0015 +- 0.0006
+  // (first_order). Bounds as in the test above: the mean within 3 s.e. + 0.002 mm/s, each start
+  // below 0.1 mm/s.
+  for (const char* late_impacts : {"time_of_impact", "first_order"})
+    for (const double e : {0.1, 0.0}) {
+      std::vector<double> speeds;
+      for (std::uint64_t seed = 1; seed <= 8; ++seed)
+        speeds.push_back(run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}},
+                                  {"materials", {{"rod_plate", {{"e", e}}}}},
+                                  {"time", {{"dt", 5e-6}}},
+                                  {"solver", {{"late_impacts", late_impacts}}}},
+                                 1.0, seed, true)
+                             .speed_along_axis);
+      const auto [mean, error] = mean_and_error(speeds);
+      std::printf("tilted symmetric rod, %s, e = %g: mean along-axis speed %.3g +- %.2g mm/s\n",
+                  late_impacts, e, mean, error);
+      EXPECT_LT(std::abs(mean), 3 * error + 0.002) << late_impacts << ", e = " << e;
+      for (double v : speeds)
+        EXPECT_LT(std::abs(v), 0.1) << late_impacts << ", e = " << e;
+    }
 }
