@@ -1,6 +1,7 @@
 // Narrow phase; see contacts.hpp. The lid test runs only with a lid, the lateral-wall tests only
 // with a lateral boundary.
 #include "contacts.hpp"
+#include "plate_gaps.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -101,14 +102,11 @@ struct WallBounds {
   double gravity;        // mm/s^2
 };
 
-// Surface gaps (mm) of a sphere with centre height z and radius r to the base and to the lid
-// (infinite without a lid); negative when overlapping. Every plate test takes them from here,
-// so that a rider's gap and the same bead's gap from the wheel are the same number.
-struct PlateGaps {
-  double below, above;
-};
+// Surface gaps (mm) of a sphere with centre height z and radius r to the plates (plate_gaps.hpp).
+// Every plate test of the narrow phase takes them from here, so that a rider's gap and the same
+// bead's gap from the wheel are the same number.
 PlateGaps plate_gaps(const Model& m, const WallBounds& w, double z, double r) {
-  return {z - r - w.base_z, m.lid ? w.lid_z - z - r : std::numeric_limits<double>::infinity()};
+  return plate_gaps(m, w.base_z, w.lid_z, z, r);
 }
 
 // Steps until a plate gap g >= 0 can close, from g(t) >= g + rate t - accel t^2 / 2 (mm/s and

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "free_flight.hpp"
+#include "plate_gaps.hpp"
 #include "rodbead/model.hpp"
 #include "rodbead/state.hpp"
 
@@ -20,19 +21,15 @@ inline double sphere_height(const Model& m, const RodMotion& rod, int k) {
   return rod.position.z() + m.rod.offset[std::size_t(k)] * rod.axis.z();
 }
 
-// Surface gaps (mm) of sphere k to the base at base_z and to the lid (infinite without one),
-// negative when overlapping.
-struct SphereGaps {
-  double below, above;
-};
-inline SphereGaps sphere_gaps(const Model& m, const RodMotion& rod, double base_z, int k) {
-  const double z = sphere_height(m, rod, k), r = m.rod.radius[std::size_t(k)];
-  return {z - r - base_z, m.lid ? base_z + m.gap - z - r : INFINITY};
+// Surface gaps (mm) of sphere k to the base at base_z and to the lid (plate_gaps.hpp).
+inline PlateGaps sphere_gaps(const Model& m, const RodMotion& rod, double base_z, int k) {
+  return plate_gaps(m, base_z, base_z + m.gap, sphere_height(m, rod, k),
+                    m.rod.radius[std::size_t(k)]);
 }
 
 // Surface gap (mm) of the sphere to its plate at time t, negative when overlapping.
 inline double plate_gap(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
-  const SphereGaps g = sphere_gaps(m, rod, m.base_height(t), p.k);
+  const PlateGaps g = sphere_gaps(m, rod, m.base_height(t), p.k);
   return p.side > 0 ? g.below : g.above;
 }
 

@@ -44,7 +44,7 @@ Overlapping overlapping_plates(const Model& m, const RodMotion& rod, double t) {
   const double base_z = m.base_height(t);
   Overlapping out;
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
-    const SphereGaps g = sphere_gaps(m, rod, base_z, int(k));
+    const PlateGaps g = sphere_gaps(m, rod, base_z, int(k));
     out.base |= g.below < 0;
     out.lid |= g.above < 0;
   }
@@ -64,7 +64,7 @@ void gather(const Model& m, const RodMotion& rod, const RodInverseInertia& inver
   const double margin = closing * reach * 1.01; // a margin for the gap's curvature
   out.clear();
   for (std::size_t k = 0; k < m.rod.radius.size(); ++k) {
-    const SphereGaps g = sphere_gaps(m, rod, base_z, int(k));
+    const PlateGaps g = sphere_gaps(m, rod, base_z, int(k));
     for (const int plate : {0, 1}) {
       const double gap = plate == 0 ? g.below : g.above;
       if (!(gap < margin))
