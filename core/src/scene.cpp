@@ -204,8 +204,7 @@ const std::vector<Key>& schema() {
        true,
        {},
        "s",
-       "time step (default: 5e-6; 2.5e-6 with rods and rod_plate_contact = soft; "
-       "docs/ACCURACY.md)"},
+       "time step (default: 2.5e-6 with rods, 5e-6 without; docs/ACCURACY.md)"},
       {"/time/duration", Kind::number, 1.0, 0, 1e7, true, {}, "s", "simulated time"},
       {"/time/output_interval",
        Kind::number,
@@ -546,21 +545,19 @@ void set_species(Model& m, const json& scene, const std::string& source) {
 // The default time step is the largest that docs/ACCURACY.md's criterion (every observable within
 // two standard errors of its converged value) justifies for what the scene contains: with the
 // rods' plate impacts solved at their own time (late_impacts = time_of_impact, the default) the
-// rods' speed along their axis passes at 5 us ((iv m)); with first_order it would need 0.625 us
-// ((iv l)); with the soft rod-plate contact 2.5 us ((iv l)). Beads alone pass from 20 us down,
-// and keep 5 us, the largest step at which the restitution threshold below is the model's and
-// not the step's.
-constexpr double kStep = 5e-6;                      // s
-constexpr double kSoftRodStep = 2.5e-6;             // s
+// rods pass at 2.5 us ((iv m); at 5 us their <|v_xy|> is 0.22 % low, 2.7 s.e.), with first_order
+// only at 0.625 us ((iv l)), with the soft rod-plate contact at 2.5 us ((iv l)). Beads alone pass
+// from 20 us down, and keep 5 us, the largest step at which the restitution threshold below is
+// the model's and not the step's.
+constexpr double kRodStep = 2.5e-6;                 // s
+constexpr double kBeadStep = 5e-6;                  // s
 constexpr double kFirstOrderRodValidated = 6.25e-7; // s
 constexpr double kThresholdStep = 5e-6;             // s
 
 void set_stepping(Model& m, const json& scene, const std::string& source) {
   const bool soft = scene.at("solver").at("rod_plate_contact") == "soft";
   const json::json_pointer dt("/time/dt"), late("/solver/late_impacts");
-  m.dt = scene.contains(dt)    ? scene.at(dt).get<double>()
-         : m.rod_count && soft ? kSoftRodStep
-                               : kStep;
+  m.dt = scene.contains(dt) ? scene.at(dt).get<double>() : m.rod_count ? kRodStep : kBeadStep;
   m.scene[dt] = m.dt;
   const std::string late_impacts = scene.contains(late) ? scene.at(late).get<std::string>()
                                    : soft               ? "first_order"
@@ -690,10 +687,9 @@ std::string time_step_caveat(const Model& m) {
     return "";
   const bool soft = m.rod_plate_contact == RodPlateContact::soft;
   const bool in_time = m.late_impacts == LateImpacts::time_of_impact;
-  const double validated = !rods     ? kBedValidated
-                           : soft    ? kSoftRodStep
-                           : in_time ? kStep
-                                     : kFirstOrderRodValidated;
+  const double validated = !rods             ? kBedValidated
+                           : in_time || soft ? kRodStep
+                                             : kFirstOrderRodValidated;
   // s: how long after a random start the rods' step is validated: the flock's first second ((iv
   // e)), a lone rod's first 2 s ((ii)); later the share tail first depends on the step ((iv f))
   const double validated_duration = m.rod_count > 1 ? 1.0 : 2.0;
@@ -705,7 +701,8 @@ std::string time_step_caveat(const Model& m) {
         << (!rods  ? "beads (docs/ACCURACY.md (iii))"
             : soft ? "rods with the soft rod-plate contact (docs/ACCURACY.md (iv l))"
             : in_time
-                ? "rods (docs/ACCURACY.md (iv m))"
+                ? "rods (docs/ACCURACY.md (iv m)): at 5 us the rods' <|v_xy|> is 0.2 % low "
+                  "and their speed along their axis ~2 % high"
                 : "rods with late_impacts other than time_of_impact (docs/ACCURACY.md (iv l)): "
                   "with first_order the rods' speed along their axis is ~5 % high at 2.5 us and "
                   "~9 % at 5 us");
@@ -719,9 +716,9 @@ std::string time_step_caveat(const Model& m) {
         << " s with rods is longer than the " << validated_duration
         << " s after a random start that the rods' step is validated for: later the share of "
            "rods running tail first settles at a level that depends on the step at which "
-           "sustained rod-plate contact is solved (rods alone: about 40 % with the default "
-           "time_of_impact at 5 us; with first_order 34 % at 5 us, 54 % at 2.5 us, 89 % at "
-           "0.3125 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g), (iv m)); with "
+           "sustained rod-plate contact is solved (rods alone with first_order: 34 % at 5 us, 54 % "
+           "at 2.5 us, 89 % at 0.3125 us; with time_of_impact about 40 % at 5 us) and no step is "
+           "validated (docs/ACCURACY.md (iv f), (iv g), (iv m)); with "
            "--set "
            "solver.rod_plate_contact=soft they do not turn tail first (docs/ACCURACY.md (iv j))";
     if (m.rod_count > 1)

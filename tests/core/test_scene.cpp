@@ -82,7 +82,7 @@ TEST(SceneValidation, TinySceneIsAccepted) {
   EXPECT_EQ(m.rod_count, 3u);
   EXPECT_EQ(m.bead_count, 20u);
   EXPECT_DOUBLE_EQ(m.box_length, 4 * 4.5);
-  EXPECT_EQ(m.steps_per_frame, 200); // 1 ms frames at the default 5 us
+  EXPECT_EQ(m.steps_per_frame, 400); // 1 ms frames at the rods' default 2.5 us
   EXPECT_EQ(m.total_frames, 2);
 }
 
@@ -260,7 +260,7 @@ TEST(SceneValidation, SoftRodPlateContactCombinations) {
       "/solver/rod_plate_contact_time", {"at least 2 /time/dt"});
   expect_rejected(tiny_with({{"solver", {{"rod_plate_contact", "hard"}}}}),
                   "/solver/rod_plate_contact", {"one of \"impulse\" \"soft\""});
-  // Alone, the soft contact takes first_order and its own default step (docs/scene.md).
+  // Alone, the soft contact takes first_order (docs/scene.md).
   const Model soft = build_model(tiny_with({{"solver", {{"rod_plate_contact", "soft"}}}}), kSource);
   EXPECT_EQ(soft.late_impacts, LateImpacts::first_order);
   EXPECT_DOUBLE_EQ(soft.dt, 2.5e-6);
@@ -370,10 +370,10 @@ TEST(SceneDefaults, ArePapersValues) {
   EXPECT_EQ(m.boundary, LateralBoundary::none);
   EXPECT_TRUE(m.periodic());
   EXPECT_EQ(m.initial, InitialCondition::random);
-  // The time step: 5 us, with the rods' plate impacts in time (docs/ACCURACY.md (iv m)), for
-  // beads alone too; the resolved values are kept in the scene.
-  EXPECT_DOUBLE_EQ(m.dt, 5e-6);
-  EXPECT_EQ(m.scene.at("time").at("dt"), 5e-6);
+  // The time step: 2.5 us with rods, whose plate impacts are solved in time (docs/ACCURACY.md
+  // (iv m)), 5 us for beads alone; the resolved values are kept in the scene.
+  EXPECT_DOUBLE_EQ(m.dt, 2.5e-6);
+  EXPECT_EQ(m.scene.at("time").at("dt"), 2.5e-6);
   EXPECT_EQ(m.late_impacts, LateImpacts::time_of_impact);
   EXPECT_EQ(m.scene.at("solver").at("late_impacts"), "time_of_impact");
   EXPECT_DOUBLE_EQ(build_model(json{{"rods", {{"count", 0}}}}, kSource).dt, 5e-6);
@@ -496,9 +496,9 @@ TEST(SceneOverrides, LoadSceneAppliesOverrides) {
 // ---------------------------------------------------------------- the time step's caveat
 
 TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
-  // docs/ACCURACY.md validates rods up to 5 us with their plate impacts in time ((iv m)), 0.625 us
-  // with first_order ((iv l)), 2.5 us with the soft contact ((iv l)), and beads alone up to 20
-  // us; above, the note names the step and the document, and at or below it says nothing.
+  // docs/ACCURACY.md validates rods up to 2.5 us with their plate impacts in time ((iv m)) or the
+  // soft contact ((iv l)), 0.625 us with first_order ((iv l)), and beads alone up to 20 us; above,
+  // the note names the step and the document, and at or below it says nothing.
   auto caveat = [](const json& scene) { return time_step_caveat(build_model(scene, kSource)); };
   const json rods = {{"rods", {{"count", 2}}}, {"beads", {{"count", 0}}}, {"box", {{"L", 4}}}};
   const json beads = {{"rods", {{"count", 0}}}, {"beads", {{"count", 10}}}, {"box", {{"L", 4}}}};
@@ -509,7 +509,7 @@ TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
   };
   EXPECT_EQ(caveat(rods), "");
   EXPECT_EQ(caveat(with(rods, 1.25e-6)), "");
-  for (double dt : {1e-5, 2e-5}) {
+  for (double dt : {5e-6, 1e-5}) {
     const std::string note = caveat(with(rods, dt));
     EXPECT_NE(note.find("time.dt = " + std::to_string(int(dt * 1e6)) + " us"), std::string::npos)
         << note;
@@ -559,8 +559,8 @@ TEST(SceneTimeStep, CaveatForRodsBeyondTheFirstSecond) {
   json soft = lasting(2, 20.0, 2.5e-6);
   soft["solver"] = {{"rod_plate_contact", "soft"}};
   EXPECT_EQ(caveat(soft), "");
-  const std::string both = caveat(lasting(2, 2.0, 1e-5));
-  EXPECT_NE(both.find("time.dt = 10 us"), std::string::npos) << both;
+  const std::string both = caveat(lasting(2, 2.0, 5e-6));
+  EXPECT_NE(both.find("time.dt = 5 us"), std::string::npos) << both;
   EXPECT_NE(both.find("; a run of 2 s"), std::string::npos) << both;
 }
 

@@ -76,11 +76,12 @@ MeanError mean_and_error(const std::vector<double>& values) {
 } // namespace
 
 TEST(SingleParticle, RodMovesTowardsItsHead) {
-  // Eight independent rods (seeds 1-8: random headings), 2 s each. A minority of starts can fall
-  // into a tail-first rocking state at e = 0.1, so the test asks for the mean over starts, not
-  // for every start. Measured (dt = 5 us, the default step then): see docs/physics.md.
+  // Sixteen independent rods (seeds 1-16: random headings), 2 s each, at the defaults. A minority
+  // of starts falls into a tail-first rocking state at e = 0.1 (with time_of_impact at 2.5 us
+  // seed 1 runs tail first at -10 mm/s), so the test asks for the mean over starts, not for every
+  // start; eight starts left it at 2.95 standard errors. Measured: docs/physics.md.
   std::vector<double> speeds;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     speeds.push_back(run_rod({}, 2.0, seed).speed_along_axis);
     std::printf("seed %llu: mean speed along the axis %.3f mm/s\n", (unsigned long long)seed,
                 speeds.back());

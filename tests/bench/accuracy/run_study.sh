@@ -25,6 +25,7 @@
 # rods_sweeps200_starts_{2500,625}ns rod_sweeps soft_starts_2500ns soft_starts_625ns_{a,b}
 # late_long_sweeps200_{a,b} toi_sweeps200_starts_{a,b} toi_rods_sweeps200_starts
 # ivm_starts_{a,b} ivm_rods_starts ivm_fo_625ns_{a,b} ivm_rod ivm_symmetric_rod ivm_late_long
+# ivm_starts_2500ns_{a,b} ivm_sweeps{20,50,1000}
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -32,7 +33,7 @@
 # which are run by name).
 # Sections name the settings they study; where they leave one to the default, it is the default of
 # the engine in their meta file (until 2026-12-24 13:30 UTC: first_order at 2.5 us for rod scenes;
-# since: time_of_impact at 5 us). ivm_fo_625ns_b has not been run.
+# since: time_of_impact at 5 us).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
@@ -549,6 +550,12 @@ for section in "${sections[@]}"; do
     toi_sweeps200_starts_b | ivm_starts_b) starts "$section" 5e-6 81 160 "${in_time_200[@]}" ;;
     toi_rods_sweeps200_starts | ivm_rods_starts)  # the rods alone likewise (~4 CPU min)
       starts "$section" 5e-6 1 160 --set beads.area_fraction=0 "${in_time_200[@]}" ;;
+    ivm_starts_2500ns_a) starts "$section" 2.5e-6 1 80 "${in_time_200[@]}" ;;  # (~8 CPU min)
+    ivm_starts_2500ns_b) starts "$section" 2.5e-6 81 160 "${in_time_200[@]}" ;;
+    ivm_sweeps20 | ivm_sweeps50 | ivm_sweeps1000)  # (iv m): the cap at the new default, seeds
+      # 1-40 (~3 CPU min each; 200 is ivm_starts_a)
+      sweeps=${section#ivm_sweeps}
+      starts "$section" 5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=$sweeps ;;
     ivm_fo_625ns_a) starts "$section" 6.25e-7 1 40 "${first_order_200[@]}" ;;
     ivm_fo_625ns_b) starts "$section" 6.25e-7 41 80 "${first_order_200[@]}" ;;
     ivm_rod)  # (iv m): the rod section (one rod alone, 16 starts x 2 s) with time_of_impact (~2 CPU min)

@@ -444,8 +444,18 @@ escape_table() {
   independent_starts_tables "(iv m) Flock scene: time_of_impact at 5 us (engine c248a32) against first_order (99d7a5d), max_sweeps 200" "" \
     <(cat "$d"/ivm_starts_[ab].jsonl "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/sweeps200_starts_312ns_[ab].jsonl) 6.25e-7
 [[ ! -s $d/ivm_fo_625ns_a.jsonl ]] ||
-  independent_starts_tables "(iv m) Flock scene: first_order at 0.625 us with engine c248a32, against time_of_impact at 5 us (c248a32)" "" \
-    <(cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_fo_625ns_*.jsonl) 6.25e-7
+  independent_starts_tables "(iv m) Flock scene: time_of_impact at 5 and 2.5 us against first_order at 0.625 us, all with the engine of c248a32" "" \
+    <(cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_starts_2500ns_*.jsonl "$d"/ivm_fo_625ns_*.jsonl) 6.25e-7
+if [[ -s $d/ivm_sweeps20.jsonl ]]; then
+  echo
+  echo "### (iv m) The Gauss-Seidel cap at the default (time_of_impact, 5 us), seeds 1-40"
+  echo
+  echo "| max_sweeps | starts | rod speed along axis (mm/s) | tail first | rod <\|v_xy\|> (mm/s) | bead <\|v_xy\|> (mm/s) | unresolved per step | mean sweeps per step | CPU s per sim. s |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  cat "$d"/ivm_sweeps*.jsonl <(jq -c 'select(.seed <= 40)' "$d/ivm_starts_a.jsonl") | jq -s -r "$MS$SIG"'
+    map(select(.summary|not)) | group_by(.max_sweeps)[]
+    | "| \(.[0].max_sweeps) | \(length) | \(ms(.rod_along) | "\(.m*1000|round/1000) +- \(.se*1000|round/1000)") | \(ms(.rod_reversed_fraction) | "\(.m*1000|round/10) +- \(.se*1000|round/10) %") | \(ms(.rod_vxy) | "\(.m*1000|round/1000) +- \(.se*1000|round/1000)") | \(ms(.bead_vxy) | "\(.m*1000|round/1000) +- \(.se*1000|round/1000)") | \(ms(.unresolved_per_step).m|sig2) | \(ms(.mean_sweeps_per_step).m*100|round/100) | \(ms(.cpu_per_sim_s).m*100|round/100) |"'
+fi
 [[ ! -s $d/toi_rods_sweeps200_starts.jsonl ]] ||
   independent_starts_tables "(iv m) The rods alone: time_of_impact at 5 us (engine 27dac02) against first_order at 0.625 us (99d7a5d)" "" \
     <(cat "$d"/toi_rods_sweeps200_starts.jsonl "$d"/rods_sweeps200_starts_625ns.jsonl) 6.25e-7
