@@ -25,7 +25,7 @@
 # rods_sweeps200_starts_{2500,625}ns rod_sweeps soft_starts_2500ns soft_starts_625ns_{a,b}
 # late_long_sweeps200_{a,b} toi_sweeps200_starts_{a,b} toi_rods_sweeps200_starts
 # ivm_starts_{a,b} ivm_rods_starts ivm_fo_625ns_{a,b} ivm_rod ivm_symmetric_rod ivm_late_long
-# ivm_starts_2500ns_{a,b} ivm_sweeps{20,50,1000}
+# ivm_starts_2500ns_{a,b} ivm_sweeps{20,50,1000} ivm_sweeps{50,1000}_2500ns ivm_late_long_2500ns
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -552,10 +552,18 @@ for section in "${sections[@]}"; do
       starts "$section" 5e-6 1 160 --set beads.area_fraction=0 "${in_time_200[@]}" ;;
     ivm_starts_2500ns_a) starts "$section" 2.5e-6 1 80 "${in_time_200[@]}" ;;  # (~8 CPU min)
     ivm_starts_2500ns_b) starts "$section" 2.5e-6 81 160 "${in_time_200[@]}" ;;
-    ivm_sweeps20 | ivm_sweeps50 | ivm_sweeps1000)  # (iv m): the cap at the new default, seeds
-      # 1-40 (~3 CPU min each; 200 is ivm_starts_a)
+    ivm_sweeps20 | ivm_sweeps50 | ivm_sweeps1000)  # (iv m): the cap with time_of_impact at 5 us,
+      # seeds 1-40 (~3 CPU min each; 200 is ivm_starts_a)
       sweeps=${section#ivm_sweeps}
       starts "$section" 5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=$sweeps ;;
+    ivm_sweeps50_2500ns | ivm_sweeps1000_2500ns)  # (iv m): the cap at the default (time_of_impact,
+      # 2.5 us), seeds 1-40 (~4 CPU min each; 200 is ivm_starts_2500ns_a)
+      sweeps=${section#ivm_sweeps}; sweeps=${sweeps%_2500ns}
+      starts "$section" 2.5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=$sweeps ;;
+    ivm_late_long_2500ns)  # (iv m): ivm_late_long at the default 2.5 us (~3 CPU min)
+      for ((seed = 1; seed <= 4; ++seed)); do
+        run ivm_late_long_2500ns flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 "${in_time_200[@]}"; done ;;
     ivm_fo_625ns_a) starts "$section" 6.25e-7 1 40 "${first_order_200[@]}" ;;
     ivm_fo_625ns_b) starts "$section" 6.25e-7 41 80 "${first_order_200[@]}" ;;
     ivm_rod)  # (iv m): the rod section (one rod alone, 16 starts x 2 s) with time_of_impact (~2 CPU min)

@@ -446,16 +446,24 @@ escape_table() {
 [[ ! -s $d/ivm_fo_625ns_a.jsonl ]] ||
   independent_starts_tables "(iv m) Flock scene: time_of_impact at 5 and 2.5 us against first_order at 0.625 us, all with the engine of c248a32" "" \
     <(cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_starts_2500ns_*.jsonl "$d"/ivm_fo_625ns_*.jsonl) 6.25e-7
-if [[ -s $d/ivm_sweeps20.jsonl ]]; then
+# cap_table TITLE FILE...: the (iv m) sets of one step grouped by solver.max_sweeps
+cap_table() {
+  local title=$1; shift
   echo
-  echo "### (iv m) The Gauss-Seidel cap at the default (time_of_impact, 5 us), seeds 1-40"
+  echo "### $title"
   echo
   echo "| max_sweeps | starts | rod speed along axis (mm/s) | tail first | rod <\|v_xy\|> (mm/s) | bead <\|v_xy\|> (mm/s) | unresolved per step | mean sweeps per step | CPU s per sim. s |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  cat "$d"/ivm_sweeps*.jsonl <(jq -c 'select(.seed <= 40)' "$d/ivm_starts_a.jsonl") | jq -s -r "$MS$SIG"'
+  cat "$@" | jq -s -r "$MS$SIG"'
     map(select(.summary|not)) | group_by(.max_sweeps)[]
     | "| \(.[0].max_sweeps) | \(length) | \(ms(.rod_along) | "\(.m*1000|round/1000) +- \(.se*1000|round/1000)") | \(ms(.rod_reversed_fraction) | "\(.m*1000|round/10) +- \(.se*1000|round/10) %") | \(ms(.rod_vxy) | "\(.m*1000|round/1000) +- \(.se*1000|round/1000)") | \(ms(.bead_vxy) | "\(.m*1000|round/1000) +- \(.se*1000|round/1000)") | \(ms(.unresolved_per_step).m|sig2) | \(ms(.mean_sweeps_per_step).m*100|round/100) | \(ms(.cpu_per_sim_s).m*100|round/100) |"'
-fi
+}
+[[ ! -s $d/ivm_sweeps20.jsonl ]] ||
+  cap_table "(iv m) The Gauss-Seidel cap with time_of_impact at 5 us, seeds 1-40" \
+    "$d"/ivm_sweeps{20,50,1000}.jsonl <(jq -c 'select(.seed <= 40)' "$d/ivm_starts_a.jsonl")
+[[ ! -s $d/ivm_sweeps50_2500ns.jsonl ]] ||
+  cap_table "(iv m) The Gauss-Seidel cap at the default (time_of_impact, 2.5 us), seeds 1-40" \
+    "$d"/ivm_sweeps{50,1000}_2500ns.jsonl <(jq -c 'select(.seed <= 40)' "$d/ivm_starts_2500ns_a.jsonl")
 [[ ! -s $d/toi_rods_sweeps200_starts.jsonl ]] ||
   independent_starts_tables "(iv m) The rods alone: time_of_impact at 5 us (engine 27dac02) against first_order at 0.625 us (99d7a5d)" "" \
     <(cat "$d"/toi_rods_sweeps200_starts.jsonl "$d"/rods_sweeps200_starts_625ns.jsonl) 6.25e-7
@@ -464,6 +472,8 @@ fi
     <(cat "$d"/ivm_rods_starts.jsonl "$d"/rods_sweeps200_starts_625ns.jsonl) 6.25e-7
 [[ ! -s $d/ivm_late_long.jsonl ]] ||
   late_tables "(iv m) The rods alone over 16 s from a random start (time_of_impact at 5 us, engine c248a32), 4 s columns" "$d/ivm_late_long.jsonl" 4
+[[ ! -s $d/ivm_late_long_2500ns.jsonl ]] ||
+  late_tables "(iv m) The rods alone over 16 s from a random start (time_of_impact at 2.5 us, the default; engine c5c1342), 4 s columns" "$d/ivm_late_long_2500ns.jsonl" 4
 [[ ! -s $d/toi_rods_starts.jsonl ]] ||
   independent_starts_tables "(iv k) The rods alone with time_of_impact (engine 99d7a5d)" "" \
     <(cat "$d/toi_rods_starts.jsonl" "$d"/toi_rods_starts_finest.jsonl)
