@@ -23,7 +23,7 @@ set logscale xy
 set xlabel "CPU s per simulated s"
 set ylabel "median |t - t_{exact}| over 40 heights (us)"
 set format y "10^{%T}"
-fo_i = has_data(fo_impacts) ? ", fo_impacts u 6:($3 > 0 ? $3*1e6 : 1e-4) w lp pt 9 lc rgb 'dark-green' t 'impact 3, first\\_order (default)'" : ""
+fo_i = has_data(fo_impacts) ? ", fo_impacts u 6:($3 > 0 ? $3*1e6 : 1e-4) w lp pt 9 lc rgb 'dark-green' t 'impact 3, first\\_order (default for beads)'" : ""
 eval("plot dir.'/plot_impacts.dat' u 6:($2*1e6) w lp pt 7 t 'impact 2, end\\_of\\_step', '' u 6:($3*1e6) w lp pt 5 t 'impact 3, end\\_of\\_step', '' u 6:($3*1e6):(sprintf('%g', $1*1e6)) w labels offset 1.5,0.7 notitle, '' u 6:($1*1e6) w l dt 2 lc rgb 'gray' t 'dt itself'".fo_i)
 unset format y
 
@@ -32,12 +32,12 @@ unset logscale y
 set logscale x
 set ylabel "v(dt) - v(0.625 us)  (mm/s)"
 set key top left
-fo_r = has_data(fo_rod) ? ", fo_rod u 4:2:3 w yerrorbars pt 9 lc rgb 'dark-green' t 'first\\_order (default), +-1 s.e.'" : ""
+fo_r = has_data(fo_rod) ? ", fo_rod u 4:2:3 w yerrorbars pt 9 lc rgb 'dark-green' t 'first\\_order (default until 12-24), +-1 s.e.'" : ""
 eval("plot dir.'/plot_rod.dat' u 4:2:3 w yerrorbars pt 7 t '16 starts x 2 s, end\\_of\\_step, +-1 s.e.', '' u 4:2:(sprintf('%g', $1*1e6)) w labels offset 0,1.2 notitle, 0 w l lc rgb 'gray' notitle".fo_r)
 
 set title "(iii) L = 14 bead bed: mean |v_{xy}| of the beads"
 set ylabel "v(dt) - v(0.625 us)  (mm/s)"
-fo_b = has_data(fo_bed) ? ", fo_bed u 4:2:3 w yerrorbars pt 9 lc rgb 'dark-green' t 'first\\_order (default), 1 bed, vs its 1.25 us'" : ""
+fo_b = has_data(fo_bed) ? ", fo_bed u 4:2:3 w yerrorbars pt 9 lc rgb 'dark-green' t 'first\\_order (default for beads), 1 bed, vs its 1.25 us'" : ""
 eval("plot dir.'/plot_bed.dat' u 4:2:3 w yerrorbars pt 7 t '3 beds x 1 s after 0.2 s, end\\_of\\_step (0.625 us: 1 x 0.5 s)', '' u 4:2:(sprintf('%g', $1*1e6)) w labels offset 0,1.2 notitle, 0 w l lc rgb 'gray' notitle".fo_b)
 
 set title "(iv) flock scene (106 rods, 4738 beads): rod speed along the axis"
@@ -62,7 +62,12 @@ if (system("[ -s ".fs." ] && echo 1 || echo 0") eq "1") {
 if (has_data(fo_flock)) {
   vfo = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $2}' ".fo_flock))
   efo = real(system("awk '$1 > 1.2e-6 && $1 < 1.3e-6 {print $3}' ".fo_flock))
-  starts = starts.", fo_flock u 8:($2 - vfo):(sqrt($3**2 + efo**2)) w yerrorbars pt 11 ps 1.5 lc rgb 'dark-green' t 'independent starts, first\\_order (default), 40-160 per dt, +-1 s.e.'"
+  starts = starts.", fo_flock u 8:($2 - vfo):(sqrt($3**2 + efo**2)) w yerrorbars pt 11 ps 1.5 lc rgb 'dark-green' t 'independent starts, first\\_order (default until 12-24), 40-160 per dt, +-1 s.e.'"
+}
+# time_of_impact (the default since 2026-12-24, (iv m)) against first_order at 0.625 us
+in_time = dir.'/plot_flock_starts_in_time.dat'
+if (has_data(in_time)) {
+  starts = starts.", in_time u 4:2:3 w yerrorbars pt 13 ps 1.5 lc rgb 'orange-red' t 'time\\_of\\_impact (default since 12-24), 160 starts, vs first\\_order at 0.625 us', in_time u 4:2:(sprintf('%g', $1*1e6)) w labels offset 1.5,0 tc rgb 'orange-red' notitle"
 }
 plot dir.'/plot_flock_dt.dat' u 6:($2 - vf):(sqrt($3**2 + ef**2)) w yerrorbars pt 7 t "seed 1: 0.5 s after 0.3 s, +-1 s.e. (blocks)", \
      ''                       u 6:($2 - vf):(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \

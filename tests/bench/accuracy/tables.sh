@@ -446,6 +446,17 @@ escape_table() {
 [[ ! -s $d/ivm_fo_625ns_a.jsonl ]] ||
   independent_starts_tables "(iv m) Flock scene: time_of_impact at 5 and 2.5 us against first_order at 0.625 us, all with the engine of c248a32" "" \
     <(cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_starts_2500ns_*.jsonl "$d"/ivm_fo_625ns_*.jsonl) 6.25e-7
+# (iv m): the work-precision points of time_of_impact for panel (iv) of accuracy.gp: dt, its rods'
+# speed along the axis minus first_order's at 0.625 us (both engines' sets pooled), the s.e. of
+# that difference, CPU s per simulated s
+if [[ -s $d/ivm_starts_2500ns_a.jsonl ]]; then
+  cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_starts_2500ns_[ab].jsonl | jq -s -r --slurpfile ref \
+    <(cat "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/ivm_fo_625ns_[ab].jsonl | jq -s -c "$MS"'ms(.rod_along)') "$MS"'
+    $ref[0] as $r | group_by(.dt)[] | ms(.rod_along) as $a
+    | "\(.[0].dt) \($a.m - $r.m) \((($a.se*$a.se + $r.se*$r.se)|sqrt)) \(ms(.cpu_per_sim_s).m)"' \
+    > "$d/plot_flock_starts_in_time.dat"
+fi
+
 # cap_table TITLE FILE...: the (iv m) sets of one step grouped by solver.max_sweeps
 cap_table() {
   local title=$1; shift
