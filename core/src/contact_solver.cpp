@@ -402,6 +402,8 @@ int sweep_island(const Model& m, SolverWorkspace& ws, std::size_t begin, std::si
 // its sign away. Islands of beads alone keep forwards first (no end to favour).
 bool starts_backwards(const Model& m, const State& s, const SolverWorkspace& ws, std::size_t begin,
                       std::size_t end, bool restitution) {
+  if (end - begin < 2)
+    return false;
   int rod = -1;
   for (std::size_t k = begin; k < end; ++k) {
     const ContactConstraint& c = ws.constraints[std::size_t(ws.island_order[k])];
@@ -410,7 +412,7 @@ bool starts_backwards(const Model& m, const State& s, const SolverWorkspace& ws,
           (rod < 0 || ws.bodies[std::size_t(body)].body < rod))
         rod = ws.bodies[std::size_t(body)].body;
   }
-  if (rod < 0 || end - begin < 2)
+  if (rod < 0)
     return false;
   const std::uint64_t counter = 2 * std::uint64_t(s.step) + (restitution ? 1 : 0);
   return random_words(m.seed, RandomStream::sweep_order, std::uint64_t(rod), counter)[0] & 1u;

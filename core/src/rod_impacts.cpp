@@ -12,6 +12,15 @@
 namespace rodbead {
 namespace {
 
+// Calls visit(p) for each sphere-plate pair p of a rod, in sphere order, the base's before the
+// lid's.
+template <class Visit> void for_each_sphere_plate(const Model& m, Visit visit) {
+  for (int k = 0; k < int(m.rod.radius.size()); ++k)
+    for (const double side : {1.0, -1.0})
+      if (side > 0 || m.lid)
+        visit(SpherePlate{k, side});
+}
+
 // Where a gap reaches zero: the time, and the gap's rate there (mm/s, negative approaching).
 struct Root {
   double time, rate;
@@ -57,25 +66,23 @@ struct NextImpact {
 NextImpact next_impact(const Model& m, const RodMotion& rod, double t0, double t1) {
   const RodMotion end = fly_rod(m, rod, t1 - t0);
   NextImpact next;
-  for (int k = 0; k < int(m.rod.radius.size()); ++k) {
-    for (const double side : {1.0, -1.0}) {
-      if (side < 0 && !m.lid)
-        continue;
-      const SpherePlate p{k, side};
-      const double g1 = plate_gap(m, end, t1, p);
-      if (g1 >= 0)
-        continue;
-      const double g0 = plate_gap(m, rod, t0, p);
-      if (g0 < 0)
-        return {}; // resting
-      const Root root = contact_time(m, rod, t0, t1, g0, g1, p);
-      if (!(-root.rate > m.restitution_threshold))
-        return {}; // resting
-      if (!next.found || root.time < next.time)
-        next = {true, root.time};
+  bool resting = false;
+  for_each_sphere_plate(m, [&](SpherePlate p) {
+    const double g1 = resting ? 0 : plate_gap(m, end, t1, p);
+    if (g1 >= 0)
+      return;
+    const double g0 = plate_gap(m, rod, t0, p);
+    if (g0 < 0) {
+      resting = true; // on its plate at the start
+      return;
     }
-  }
-  return next;
+    const Root root = contact_time(m, rod, t0, t1, g0, g1, p);
+    if (!(-root.rate > m.restitution_threshold))
+      resting = true; // reaching it too slowly for an impact
+    else if (!next.found || root.time < next.time)
+      next = {true, root.time};
+  });
+  return resting ? NextImpact{} : next;
 }
 
 // Sphere p.k of rod r (in state) touching its plate at time t, with surface gap `gap`.
@@ -107,14 +114,11 @@ void add(SolveReport& sum, State& s, const SolveReport& part) {
 void add_plate_contacts(const Model& m, const State& s, std::size_t r, double t,
                         std::vector<Contact>& out) {
   const RodMotion rod = rod_motion(s, r);
-  for (int k = 0; k < int(m.rod.radius.size()); ++k)
-    for (const double side : {1.0, -1.0}) {
-      if (side < 0 && !m.lid)
-        continue;
-      const double gap = plate_gap(m, rod, t, {k, side});
-      if (gap < 0)
-        out.push_back(rod_plate_contact(m, s, r, {k, side}, t, gap));
-    }
+  for_each_sphere_plate(m, [&](SpherePlate p) {
+    const double gap = plate_gap(m, rod, t, p);
+    if (gap < 0)
+      out.push_back(rod_plate_contact(m, s, r, p, t, gap));
+  });
 }
 
 // The rod's contacts (rod in state) solved at time t, against the plates' velocity then, by the
@@ -137,14 +141,10 @@ void solve_at(const Model& m, State& s, double t, InTime& in) {
 void solve_impact(const Model& m, State& s, std::size_t r, double t, InTime& in) {
   const RodMotion rod = rod_motion(s, r);
   in.scratch.one.clear();
-  for (int k = 0; k < int(m.rod.radius.size()); ++k)
-    for (const double side : {1.0, -1.0}) {
-      if (side < 0 && !m.lid)
-        continue;
-      const SpherePlate p{k, side};
-      if (plate_gap(m, rod, t, p) <= kSimultaneousGap && plate_gap_rate(m, rod, t, p) < 0)
-        in.scratch.one.push_back(rod_plate_contact(m, s, r, p, t, 0.0));
-    }
+  for_each_sphere_plate(m, [&](SpherePlate p) {
+    if (plate_gap(m, rod, t, p) <= kSimultaneousGap && plate_gap_rate(m, rod, t, p) < 0)
+      in.scratch.one.push_back(rod_plate_contact(m, s, r, p, t, 0.0));
+  });
   solve_at(m, s, t, in);
   ++s.work.rod_impacts_in_time;
 }
