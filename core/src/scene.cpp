@@ -582,9 +582,7 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   m.neighbour_skin = num(scene, "/solver/neighbour_skin");
   m.rod_plate_substeps = scene.at("solver").at("rod_plate_substeps").get<int>();
   m.rod_plate_window = num(scene, "/solver/rod_plate_window");
-  m.rod_plate_contact = scene.at("solver").at("rod_plate_contact") == "soft"
-                            ? RodPlateContact::soft
-                            : RodPlateContact::impulse;
+  m.rod_plate_contact = soft ? RodPlateContact::soft : RodPlateContact::impulse;
   m.rod_plate_contact_time = num(scene, "/solver/rod_plate_contact_time");
   m.rod_plate_contact_substeps = scene.at("solver").at("rod_plate_contact_substeps").get<int>();
   m.rod_plate_contact_passes = scene.at("solver").at("rod_plate_contact_passes").get<int>();
@@ -718,9 +716,7 @@ std::string time_step_caveat(const Model& m) {
            "rods running tail first settles at a level that depends on the step at which "
            "sustained rod-plate contact is solved (rods alone with first_order: 34 % at 5 us, 54 % "
            "at 2.5 us, 89 % at 0.3125 us; with time_of_impact 55 % at 2.5 us, 40 % at 5 us) and no "
-           "step is "
-           "validated (docs/ACCURACY.md (iv f), (iv g), (iv m)); with "
-           "--set "
+           "step is validated (docs/ACCURACY.md (iv f), (iv g), (iv m)); with --set "
            "solver.rod_plate_contact=soft they do not turn tail first (docs/ACCURACY.md (iv j))";
     if (m.rod_count > 1)
       out << "; in the flock the rods' heads stay aligned while the order of their motion falls "

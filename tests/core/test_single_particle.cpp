@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "rodbead/simulator.hpp"
@@ -56,10 +57,6 @@ RodRun run_rod(const nlohmann::json& patch, double seconds, std::uint64_t seed,
   return {along / double(steps), std::hypot(d.x(), d.y()) / seconds};
 }
 
-} // namespace
-
-namespace {
-
 struct MeanError {
   double mean, error; // error: standard error of the mean
 };
@@ -71,6 +68,22 @@ MeanError mean_and_error(const std::vector<double>& values) {
   for (double v : values)
     var += (v - mean) * (v - mean) / double(values.size() - 1);
   return {mean, std::sqrt(var / double(values.size()))};
+}
+
+// The rod of 13 equal spheres, 8 starts of 1 s (flat at rest, or tilted): its mean speed along the
+// axis must vanish within 3 s.e. + 0.002 mm/s, and each start must stay below bound_per_start.
+void expect_no_direction(const nlohmann::json& patch, bool tilted, double bound_per_start,
+                         const std::string& label) {
+  nlohmann::json scene = {{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}}};
+  scene.merge_patch(patch);
+  std::vector<double> speeds;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
+    speeds.push_back(run_rod(scene, 1.0, seed, tilted).speed_along_axis);
+  const auto [mean, error] = mean_and_error(speeds);
+  std::printf("%s: mean along-axis speed %.3g +- %.2g mm/s\n", label.c_str(), mean, error);
+  EXPECT_LT(std::abs(mean), 3 * error + 0.002) << label;
+  for (double v : speeds)
+    EXPECT_LT(std::abs(v), bound_per_start) << label;
 }
 
 } // namespace
@@ -114,19 +127,10 @@ TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
   for (const Case c : {Case{"time_of_impact", 5e-6, 0.1}, Case{"time_of_impact", 2.5e-6, 0.1},
                        Case{"time_of_impact", 1.25e-6, 0.1}, Case{"first_order", 2.5e-6, 0.01},
                        Case{"first_order", 1.25e-6, 0.01}}) {
-    std::vector<double> speeds;
-    for (std::uint64_t seed = 1; seed <= 8; ++seed)
-      speeds.push_back(run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}},
-                                {"time", {{"dt", c.dt}}},
-                                {"solver", {{"late_impacts", c.late_impacts}}}},
-                               1.0, seed)
-                           .speed_along_axis);
-    const auto [mean, error] = mean_and_error(speeds);
-    std::printf("symmetric rod, %s at dt = %g s: mean along-axis speed %.3g +- %.2g mm/s\n",
-                c.late_impacts, c.dt, mean, error);
-    EXPECT_LT(std::abs(mean), 3 * error + 0.002) << c.late_impacts << ", dt = " << c.dt;
-    for (double v : speeds)
-      EXPECT_LT(std::abs(v), c.bound_per_start) << c.late_impacts << ", dt = " << c.dt;
+    char label[96];
+    std::snprintf(label, sizeof label, "symmetric rod, %s at dt = %g s", c.late_impacts, c.dt);
+    expect_no_direction({{"time", {{"dt", c.dt}}}, {"solver", {{"late_impacts", c.late_impacts}}}},
+                        false, c.bound_per_start, label);
   }
 }
 
@@ -142,19 +146,11 @@ TEST(SingleParticle, TiltedRodOfEqualSpheresHasNoDirection) {
   // below 0.1 mm/s.
   for (const char* late_impacts : {"time_of_impact", "first_order"})
     for (const double e : {0.1, 0.0}) {
-      std::vector<double> speeds;
-      for (std::uint64_t seed = 1; seed <= 8; ++seed)
-        speeds.push_back(run_rod({{"rod", {{"sphere_counts", {13}}, {"sphere_diameters", {1.1}}}},
-                                  {"materials", {{"rod_plate", {{"e", e}}}}},
-                                  {"time", {{"dt", 5e-6}}},
-                                  {"solver", {{"late_impacts", late_impacts}}}},
-                                 1.0, seed, true)
-                             .speed_along_axis);
-      const auto [mean, error] = mean_and_error(speeds);
-      std::printf("tilted symmetric rod, %s, e = %g: mean along-axis speed %.3g +- %.2g mm/s\n",
-                  late_impacts, e, mean, error);
-      EXPECT_LT(std::abs(mean), 3 * error + 0.002) << late_impacts << ", e = " << e;
-      for (double v : speeds)
-        EXPECT_LT(std::abs(v), 0.1) << late_impacts << ", e = " << e;
+      char label[96];
+      std::snprintf(label, sizeof label, "tilted symmetric rod, %s, e = %g", late_impacts, e);
+      expect_no_direction({{"materials", {{"rod_plate", {{"e", e}}}}},
+                           {"time", {{"dt", 5e-6}}},
+                           {"solver", {{"late_impacts", late_impacts}}}},
+                          true, 0.1, label);
     }
 }
