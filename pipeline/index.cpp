@@ -122,7 +122,7 @@ std::string host_name() {
 Index::Index(const std::string& results_dir)
     : results_dir_(fs::absolute(results_dir).lexically_normal().string()),
       db_(prepare_layout(results_dir_)) {
-  db_.execute("PRAGMA journal_mode=WAL");
+  db_.use_write_ahead_log();
   db_.execute("PRAGMA synchronous=NORMAL");
   db_.execute("PRAGMA foreign_keys=ON");
   sql::Transaction transaction(db_);

@@ -1,7 +1,14 @@
 // SQLite wrapper; every error message carries SQLite's own text and the statement.
 #include "sqlite.hpp"
 
+#include <chrono>
+#include <thread>
+
 namespace rodbead::pipeline::sql {
+
+namespace {
+constexpr int kBusyTimeoutMs = 60000; // how long a connection waits for another one
+} // namespace
 
 Statement::Statement(sqlite3* db, std::string_view text) : db_(db) {
   if (sqlite3_prepare_v2(db, text.data(), static_cast<int>(text.size()), &statement_, nullptr) !=
@@ -60,7 +67,7 @@ Database::Database(const std::string& path) {
     throw Error("cannot open the index '" + path + "': " + message);
   }
   // Another runner may hold the write lock for a moment: wait rather than fail.
-  sqlite3_busy_timeout(db_, 60000);
+  sqlite3_busy_timeout(db_, kBusyTimeoutMs);
 }
 
 Database::~Database() {
@@ -73,6 +80,33 @@ void Database::execute(std::string_view sql) {
     const std::string text = message ? message : "unknown error";
     sqlite3_free(message);
     throw Error("sqlite: " + text + " in: " + std::string(sql));
+  }
+}
+
+// Converting the file to WAL needs exclusive access, and SQLite does not run the busy handler for
+// it: two runners opening a fresh index at once failed with "database is locked" in 2 of 5 runs
+// (tests/pipeline/test_recovery.cpp, TwoConcurrentRunnersNeitherCorruptNorDuplicate). So the
+// conversion is retried every 10 ms, within the busy timeout, until the file reports "wal" (a
+// refused conversion may also just report the old mode). Once a file is in WAL mode it stays so,
+// and the pragma takes no lock.
+void Database::use_write_ahead_log() {
+  constexpr int kRetryMs = 10;
+  for (int waited_ms = 0;; waited_ms += kRetryMs) {
+    std::string mode;
+    char* message = nullptr;
+    const auto keep_mode = [](void* out, int, char** values, char**) {
+      *static_cast<std::string*>(out) = values[0] ? values[0] : "";
+      return 0;
+    };
+    const int rc = sqlite3_exec(db_, "PRAGMA journal_mode=WAL", keep_mode, &mode, &message);
+    const std::string text = message ? message : "journal mode " + mode;
+    sqlite3_free(message);
+    if (rc == SQLITE_OK && mode == "wal")
+      return;
+    const bool busy = rc == SQLITE_OK || rc == SQLITE_BUSY || rc == SQLITE_LOCKED;
+    if (!busy || waited_ms >= kBusyTimeoutMs)
+      throw Error("sqlite: " + text + " in: PRAGMA journal_mode=WAL");
+    std::this_thread::sleep_for(std::chrono::milliseconds(kRetryMs));
   }
 }
 

@@ -62,6 +62,9 @@ public:
   Database& operator=(const Database&) = delete;
 
   void execute(std::string_view sql); // one or more statements, no results
+  // Puts the database file in write-ahead-log mode, waiting for other connections up to the busy
+  // timeout (PRAGMA journal_mode=WAL itself does not wait).
+  void use_write_ahead_log();
   Statement prepare(std::string_view sql) { return Statement(db_, sql); }
   std::int64_t last_insert_id() const { return sqlite3_last_insert_rowid(db_); }
 
