@@ -552,14 +552,13 @@ for section in "${sections[@]}"; do
       starts "$section" 5e-6 1 160 --set beads.area_fraction=0 "${in_time_200[@]}" ;;
     ivm_starts_2500ns_a) starts "$section" 2.5e-6 1 80 "${in_time_200[@]}" ;;  # (~8 CPU min)
     ivm_starts_2500ns_b) starts "$section" 2.5e-6 81 160 "${in_time_200[@]}" ;;
-    ivm_sweeps20 | ivm_sweeps50 | ivm_sweeps1000)  # (iv m): the cap with time_of_impact at 5 us,
-      # seeds 1-40 (~3 CPU min each; 200 is ivm_starts_a)
-      sweeps=${section#ivm_sweeps}
-      starts "$section" 5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=$sweeps ;;
-    ivm_sweeps50_2500ns | ivm_sweeps1000_2500ns)  # (iv m): the cap at the default (time_of_impact,
-      # 2.5 us), seeds 1-40 (~4 CPU min each; 200 is ivm_starts_2500ns_a)
-      sweeps=${section#ivm_sweeps}; sweeps=${sweeps%_2500ns}
-      starts "$section" 2.5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=$sweeps ;;
+    # (iv m): the cap with time_of_impact at 5 us and at the default 2.5 us, seeds 1-40 (~3 and ~4
+    # CPU min each; 200 is ivm_starts_a and ivm_starts_2500ns_a)
+    ivm_sweeps20) starts "$section" 5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=20 ;;
+    ivm_sweeps50) starts "$section" 5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=50 ;;
+    ivm_sweeps1000) starts "$section" 5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=1000 ;;
+    ivm_sweeps50_2500ns) starts "$section" 2.5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=50 ;;
+    ivm_sweeps1000_2500ns) starts "$section" 2.5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=1000 ;;
     ivm_late_long_2500ns)  # (iv m): ivm_late_long at the default 2.5 us (~3 CPU min)
       for ((seed = 1; seed <= 4; ++seed)); do
         run ivm_late_long_2500ns flock --independent --dt 2.5e-6 --seeds $seed:$seed --seconds 16 \
