@@ -26,6 +26,7 @@
 # late_long_sweeps200_{a,b} toi_sweeps200_starts_{a,b} toi_rods_sweeps200_starts
 # ivm_starts_{a,b} ivm_rods_starts ivm_fo_625ns_{a,b} ivm_rod ivm_symmetric_rod ivm_late_long
 # ivm_starts_2500ns_{a,b} ivm_sweeps{20,50,1000} ivm_sweeps{50,1000}_2500ns ivm_late_long_2500ns
+# ivn_starts_{3125,4000}ns_{a,b} ivn_rods_starts ivn_rod ivn_late_long_4000ns ivn_symmetric_rod
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -552,6 +553,25 @@ for section in "${sections[@]}"; do
       starts "$section" 5e-6 1 160 --set beads.area_fraction=0 "${in_time_200[@]}" ;;
     ivm_starts_2500ns_a) starts "$section" 2.5e-6 1 80 "${in_time_200[@]}" ;;  # (~8 CPU min)
     ivm_starts_2500ns_b) starts "$section" 2.5e-6 81 160 "${in_time_200[@]}" ;;
+    # (iv n): time_of_impact at the steps between 2.5 and 5 us, 160 starts each (~6 and ~5 CPU min
+    # per 80 starts)
+    ivn_starts_3125ns_a) starts "$section" 3.125e-6 1 80 "${in_time_200[@]}" ;;
+    ivn_starts_3125ns_b) starts "$section" 3.125e-6 81 160 "${in_time_200[@]}" ;;
+    ivn_starts_4000ns_a) starts "$section" 4e-6 1 80 "${in_time_200[@]}" ;;
+    ivn_starts_4000ns_b) starts "$section" 4e-6 81 160 "${in_time_200[@]}" ;;
+    ivn_rods_starts)  # (iv n): the rods alone at 4 us, as ivm_rods_starts (~3 CPU min)
+      starts "$section" 4e-6 1 160 --set beads.area_fraction=0 "${in_time_200[@]}" ;;
+    ivn_rod)  # (iv n): ivm_rod's lone rod at 4 and 3.125 us (~1 CPU min)
+      for dt in 4e-6 3.125e-6; do
+        run ivn_rod rod --dt "$dt" --seeds 1:16 --seconds 2 --transient 0.2 "${in_time_200[@]}"; done ;;
+    ivn_late_long_4000ns)  # (iv n): ivm_late_long at 4 us (~3 CPU min)
+      for ((seed = 1; seed <= 4; ++seed)); do
+        run ivn_late_long_4000ns flock --independent --dt 4e-6 --seeds $seed:$seed --seconds 16 \
+          --transient 0 --block 0.5 --set beads.area_fraction=0 "${in_time_200[@]}"; done ;;
+    ivn_symmetric_rod)  # (iv n): ivm_symmetric_rod's rod with time_of_impact at 4 us
+      for e in 0.1 0 0.5; do
+        run ivn_symmetric_rod rod --dt 4e-6 "${symmetric_rod[@]}" --set solver.late_impacts=time_of_impact \
+          --set solver.max_sweeps=200 --set materials.rod_plate.e=$e; done ;;
     # (iv m): the cap with time_of_impact at 5 us and at the default 2.5 us, seeds 1-40 (~3 and ~4
     # CPU min each; 200 is ivm_starts_a and ivm_starts_2500ns_a)
     ivm_sweeps20) starts "$section" 5e-6 1 40 --set solver.late_impacts=time_of_impact --set solver.max_sweeps=20 ;;
