@@ -29,7 +29,7 @@ use the process's CPU time; wall_s_per_sim_s is also given):
   flock_L28       as flock_L14 at L = 28
 Beads get a 10 mm/s horizontal kick in a random direction (else the lattice start never
 collides); each scene is stepped --warmup steps, then timed for --steps steps (both by default
-0.1 s of simulated time at the scene's time step: 40000 steps at the default 2.5 us of the rod
+0.1 s of simulated time at the scene's time step: 25000 steps at the default 4 us of the rod
 scenes, 20000 at the beads' 5 us). --set overrides a scene key for every scene (e.g.
 time.dt=1e-5).
 )";

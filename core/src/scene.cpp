@@ -204,7 +204,8 @@ const std::vector<Key>& schema() {
        true,
        {},
        "s",
-       "time step (default: 2.5e-6 with rods, 5e-6 without; docs/ACCURACY.md)"},
+       "time step (default with rods: 4e-6 with late_impacts = time_of_impact, else 2.5e-6; 5e-6 "
+       "without rods; docs/ACCURACY.md)"},
       {"/time/duration", Kind::number, 1.0, 0, 1e7, true, {}, "s", "simulated time"},
       {"/time/output_interval",
        Kind::number,
@@ -545,11 +546,13 @@ void set_species(Model& m, const json& scene, const std::string& source) {
 // The default time step is the largest that docs/ACCURACY.md's criterion (every observable within
 // two standard errors of its converged value) justifies for what the scene contains: with the
 // rods' plate impacts solved at their own time (late_impacts = time_of_impact, the default) the
-// rods pass at 2.5 us ((iv m); at 5 us their <|v_xy|> is 0.22 % low, 2.7 s.e.), with first_order
-// only at 0.625 us ((iv l)), with the soft rod-plate contact at 2.5 us ((iv l)). Beads alone pass
-// from 20 us down, and keep 5 us, the largest step at which the restitution threshold below is
-// the model's and not the step's.
-constexpr double kRodStep = 2.5e-6;                 // s
+// rods pass at 4 us ((iv n); at 5 us their <|v_xy|> is 0.22 % low, 2.7 s.e., (iv m)), with the
+// soft rod-plate contact at 2.5 us ((iv l)), with first_order only at 0.625 us ((iv l); its
+// default stays 2.5 us, a cost choice that the caveat below names). Beads alone pass from 20 us
+// down, and keep 5 us, the largest step at which the restitution threshold below is the model's
+// and not the step's.
+constexpr double kInTimeRodStep = 4e-6;             // s
+constexpr double kRodStep = 2.5e-6;                 // s: soft, first_order, end_of_step
 constexpr double kBeadStep = 5e-6;                  // s
 constexpr double kFirstOrderRodValidated = 6.25e-7; // s
 constexpr double kThresholdStep = 5e-6;             // s
@@ -557,8 +560,6 @@ constexpr double kThresholdStep = 5e-6;             // s
 void set_stepping(Model& m, const json& scene, const std::string& source) {
   const bool soft = scene.at("solver").at("rod_plate_contact") == "soft";
   const json::json_pointer dt("/time/dt"), late("/solver/late_impacts");
-  m.dt = scene.contains(dt) ? scene.at(dt).get<double>() : m.rod_count ? kRodStep : kBeadStep;
-  m.scene[dt] = m.dt;
   const std::string late_impacts = scene.contains(late) ? scene.at(late).get<std::string>()
                                    : soft               ? "first_order"
                                                         : "time_of_impact";
@@ -566,6 +567,9 @@ void set_stepping(Model& m, const json& scene, const std::string& source) {
   m.late_impacts = late_impacts == "end_of_step"   ? LateImpacts::end_of_step
                    : late_impacts == "first_order" ? LateImpacts::first_order
                                                    : LateImpacts::time_of_impact;
+  const double rod_step = m.late_impacts == LateImpacts::time_of_impact ? kInTimeRodStep : kRodStep;
+  m.dt = scene.contains(dt) ? scene.at(dt).get<double>() : m.rod_count ? rod_step : kBeadStep;
+  m.scene[dt] = m.dt;
   m.duration = num(scene, "/time/duration");
   m.output_interval = num(scene, "/time/output_interval");
   const double ratio = m.output_interval / m.dt;
@@ -685,9 +689,10 @@ std::string time_step_caveat(const Model& m) {
     return "";
   const bool soft = m.rod_plate_contact == RodPlateContact::soft;
   const bool in_time = m.late_impacts == LateImpacts::time_of_impact;
-  const double validated = !rods             ? kBedValidated
-                           : in_time || soft ? kRodStep
-                                             : kFirstOrderRodValidated;
+  const double validated = !rods     ? kBedValidated
+                           : in_time ? kInTimeRodStep
+                           : soft    ? kRodStep
+                                     : kFirstOrderRodValidated;
   // s: how long after a random start the rods' step is validated: the flock's first second ((iv
   // e)), a lone rod's first 2 s ((ii)); later the share tail first depends on the step ((iv f))
   const double validated_duration = m.rod_count > 1 ? 1.0 : 2.0;
@@ -699,8 +704,8 @@ std::string time_step_caveat(const Model& m) {
         << (!rods  ? "beads (docs/ACCURACY.md (iii))"
             : soft ? "rods with the soft rod-plate contact (docs/ACCURACY.md (iv l))"
             : in_time
-                ? "rods (docs/ACCURACY.md (iv m)): at 5 us the rods' <|v_xy|> is 0.2 % low "
-                  "and their speed along their axis ~2 % high"
+                ? "rods (docs/ACCURACY.md (iv n)): at 5 us the rods' <|v_xy|> is 0.2 % low "
+                  "and their speed along their axis ~2 % high ((iv m))"
                 : "rods with late_impacts other than time_of_impact (docs/ACCURACY.md (iv l)): "
                   "with first_order the rods' speed along their axis is ~5 % high at 2.5 us and "
                   "~9 % at 5 us");
@@ -715,8 +720,10 @@ std::string time_step_caveat(const Model& m) {
         << " s after a random start that the rods' step is validated for: later the share of "
            "rods running tail first settles at a level that depends on the step at which "
            "sustained rod-plate contact is solved (rods alone with first_order: 34 % at 5 us, 54 % "
-           "at 2.5 us, 89 % at 0.3125 us; with time_of_impact 55 % at 2.5 us, 40 % at 5 us) and no "
-           "step is validated (docs/ACCURACY.md (iv f), (iv g), (iv m)); with --set "
+           "at 2.5 us, 89 % at 0.3125 us; with time_of_impact 55 % at 2.5 us, 50 % at 4 us, 40 % "
+           "at "
+           "5 us) and no "
+           "step is validated (docs/ACCURACY.md (iv f), (iv g), (iv m), (iv n)); with --set "
            "solver.rod_plate_contact=soft they do not turn tail first (docs/ACCURACY.md (iv j))";
     if (m.rod_count > 1)
       out << "; in the flock the rods' heads stay aligned while the order of their motion falls "

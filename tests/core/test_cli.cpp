@@ -207,9 +207,9 @@ TEST_F(Cli, HelpExitsZeroWithUsage) {
 
 TEST_F(Cli, BenchRunsEachSceneAtItsDefaultStep) {
   // The bench times every scene at the time step a run of it gets by default (docs/scene.md):
-  // 5 us for beads alone, 2.5 us with rods; --steps and --warmup count steps.
+  // 5 us for beads alone, 4 us with rods; --steps and --warmup count steps.
   for (const auto& [scene, dt] :
-       {std::pair{"beads_only_L14", 5e-6}, std::pair{"flock_L14", 2.5e-6}}) {
+       {std::pair{"beads_only_L14", 5e-6}, std::pair{"flock_L14", 4e-6}}) {
     const Result r = run(std::string("bench --scene ") + scene + " --warmup 0 --steps 3");
     ASSERT_EQ(r.code, 0) << r.err;
     const json line = json::parse(r.out, nullptr, false);

@@ -166,13 +166,15 @@ TEST(RodImpacts, BouncingRodMatchesAPlanarEventDrivenReference) {
 TEST(RodImpacts, RodWithoutImpactsIsLeftAsTheDefaultSchemeLeavesIt) {
   // A rod lying on a still base and sliding: its contacts are resting (approach g dt, below the
   // threshold), so the stage finds no impact and must leave the rod exactly as first_order does:
-  // the same bits after 2,000 steps (0.01 s).
+  // the same bits after 2,000 steps (8 ms at 4 us, the default step of time_of_impact; the
+  // schemes' default steps differ).
   State end[2];
   int i = 0;
   for (const char* late : {"first_order", "time_of_impact"}) {
     const Model m = model_with({{"rods", {{"count", 1}}},
                                 {"plates", {{"amplitude", 0.0}}},
-                                {"solver", {{"late_impacts", late}}}});
+                                {"solver", {{"late_impacts", late}}},
+                                {"time", {{"dt", 4e-6}}}});
     State s = rodbead::testing::empty_state(m);
     s.rods.position[0] = Vec3(10, 10, m.rod.radius.front()); // the tail spheres on the base
     s.rods.axis[0] = Vec3(1, 0, 0);

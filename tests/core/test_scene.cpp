@@ -82,7 +82,7 @@ TEST(SceneValidation, TinySceneIsAccepted) {
   EXPECT_EQ(m.rod_count, 3u);
   EXPECT_EQ(m.bead_count, 20u);
   EXPECT_DOUBLE_EQ(m.box_length, 4 * 4.5);
-  EXPECT_EQ(m.steps_per_frame, 400); // 1 ms frames at the rods' default 2.5 us
+  EXPECT_EQ(m.steps_per_frame, 250); // 1 ms frames at the rods' default 4 us
   EXPECT_EQ(m.total_frames, 2);
 }
 
@@ -370,13 +370,18 @@ TEST(SceneDefaults, ArePapersValues) {
   EXPECT_EQ(m.boundary, LateralBoundary::none);
   EXPECT_TRUE(m.periodic());
   EXPECT_EQ(m.initial, InitialCondition::random);
-  // The time step: 2.5 us with rods, whose plate impacts are solved in time (docs/ACCURACY.md
-  // (iv m)), 5 us for beads alone; the resolved values are kept in the scene.
-  EXPECT_DOUBLE_EQ(m.dt, 2.5e-6);
-  EXPECT_EQ(m.scene.at("time").at("dt"), 2.5e-6);
+  // The time step: 4 us with rods, whose plate impacts are solved in time (docs/ACCURACY.md
+  // (iv n)), 2.5 us with their impacts at the step's end, 5 us for beads alone; the resolved
+  // values are kept in the scene.
+  EXPECT_DOUBLE_EQ(m.dt, 4e-6);
+  EXPECT_EQ(m.scene.at("time").at("dt"), 4e-6);
   EXPECT_EQ(m.late_impacts, LateImpacts::time_of_impact);
   EXPECT_EQ(m.scene.at("solver").at("late_impacts"), "time_of_impact");
   EXPECT_DOUBLE_EQ(build_model(json{{"rods", {{"count", 0}}}}, kSource).dt, 5e-6);
+  const Model first_order =
+      build_model(json{{"solver", {{"late_impacts", "first_order"}}}}, kSource);
+  EXPECT_DOUBLE_EQ(first_order.dt, 2.5e-6);
+  EXPECT_EQ(first_order.scene.at("time").at("dt"), 2.5e-6);
   // The restitution threshold defaults to 2 (g + a0 w^2) max(dt, 5 us), far below the plate's
   // 50 mm/s.
   const double w = 2 * std::numbers::pi * 200;
@@ -496,8 +501,9 @@ TEST(SceneOverrides, LoadSceneAppliesOverrides) {
 // ---------------------------------------------------------------- the time step's caveat
 
 TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
-  // docs/ACCURACY.md validates rods up to 2.5 us with their plate impacts in time ((iv m)) or the
-  // soft contact ((iv l)), 0.625 us with first_order ((iv l)), and beads alone up to 20 us; above,
+  // docs/ACCURACY.md validates rods up to 4 us with their plate impacts in time ((iv n)), 2.5 us
+  // with the soft contact ((iv l)), 0.625 us with first_order ((iv l)), and beads alone up to 20
+  // us; above,
   // the note names the step and the document, and at or below it says nothing.
   auto caveat = [](const json& scene) { return time_step_caveat(build_model(scene, kSource)); };
   const json rods = {{"rods", {{"count", 2}}}, {"beads", {{"count", 0}}}, {"box", {{"L", 4}}}};
@@ -509,11 +515,13 @@ TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
   };
   EXPECT_EQ(caveat(rods), "");
   EXPECT_EQ(caveat(with(rods, 1.25e-6)), "");
+  EXPECT_EQ(caveat(with(rods, 4e-6)), "");
   for (double dt : {5e-6, 1e-5}) {
     const std::string note = caveat(with(rods, dt));
     EXPECT_NE(note.find("time.dt = " + std::to_string(int(dt * 1e6)) + " us"), std::string::npos)
         << note;
-    EXPECT_NE(note.find("docs/ACCURACY.md (iv m)"), std::string::npos) << note;
+    EXPECT_NE(note.find("above the 4 us validated"), std::string::npos) << note;
+    EXPECT_NE(note.find("docs/ACCURACY.md (iv n)"), std::string::npos) << note;
   }
   const json first_order = {{"late_impacts", "first_order"}};
   EXPECT_EQ(caveat(with(rods, 6.25e-7, first_order)), "");
@@ -522,7 +530,7 @@ TEST(SceneTimeStep, CaveatAboveTheValidatedStep) {
   EXPECT_NE(late.find("(iv l)"), std::string::npos) << late;
   const json soft = {{"rod_plate_contact", "soft"}};
   EXPECT_EQ(caveat(with(rods, 2.5e-6, soft)), "");
-  EXPECT_NE(caveat(with(rods, 5e-6, soft)).find("above the 2.5 us validated"), std::string::npos);
+  EXPECT_NE(caveat(with(rods, 4e-6, soft)).find("above the 2.5 us validated"), std::string::npos);
   EXPECT_EQ(caveat(beads), "");
   EXPECT_EQ(caveat(with(beads, 2e-5)), "");
   EXPECT_NE(caveat(with(beads, 5e-5)).find("20 us validated for beads"), std::string::npos);

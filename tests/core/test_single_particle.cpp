@@ -90,9 +90,10 @@ void expect_no_direction(const nlohmann::json& patch, bool tilted, double bound_
 
 TEST(SingleParticle, RodMovesTowardsItsHead) {
   // Sixteen independent rods (seeds 1-16: random headings), 2 s each, at the defaults. A minority
-  // of starts falls into a tail-first rocking state at e = 0.1 (with time_of_impact at 2.5 us
-  // seed 1 runs tail first at -10 mm/s), so the test asks for the mean over starts, not for every
-  // start; eight starts left it at 2.95 standard errors. Measured: docs/physics.md.
+  // of starts falls into a tail-first rocking state at e = 0.1 (with time_of_impact at 4 us seed
+  // 6 runs tail first at -7 mm/s; at 2.5 us seed 1 at -10), so the test asks for the mean over
+  // starts, not for every start; eight starts left it at 2.95 standard errors. Measured at 4 us:
+  // 11.12 +- 1.21 mm/s (docs/physics.md).
   std::vector<double> speeds;
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     speeds.push_back(run_rod({}, 2.0, seed).speed_along_axis);
@@ -124,9 +125,9 @@ TEST(SingleParticle, RodOfEqualSpheresHasNoDirection) {
     const char* late_impacts;
     double dt, bound_per_start; // s, mm/s
   };
-  for (const Case c : {Case{"time_of_impact", 5e-6, 0.1}, Case{"time_of_impact", 2.5e-6, 0.1},
-                       Case{"time_of_impact", 1.25e-6, 0.1}, Case{"first_order", 2.5e-6, 0.01},
-                       Case{"first_order", 1.25e-6, 0.01}}) {
+  for (const Case c : {Case{"time_of_impact", 5e-6, 0.1}, Case{"time_of_impact", 4e-6, 0.1},
+                       Case{"time_of_impact", 2.5e-6, 0.1}, Case{"time_of_impact", 1.25e-6, 0.1},
+                       Case{"first_order", 2.5e-6, 0.01}, Case{"first_order", 1.25e-6, 0.01}}) {
     char label[96];
     std::snprintf(label, sizeof label, "symmetric rod, %s at dt = %g s", c.late_impacts, c.dt);
     expect_no_direction({{"time", {{"dt", c.dt}}}, {"solver", {{"late_impacts", c.late_impacts}}}},

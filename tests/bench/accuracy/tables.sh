@@ -446,16 +446,60 @@ escape_table() {
 [[ ! -s $d/ivm_fo_625ns_a.jsonl ]] ||
   independent_starts_tables "(iv m) Flock scene: time_of_impact at 5 and 2.5 us against first_order at 0.625 us, all with the engine of c248a32" "" \
     <(cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_starts_2500ns_*.jsonl "$d"/ivm_fo_625ns_*.jsonl) 6.25e-7
-# (iv m): the work-precision points of time_of_impact for panel (iv) of accuracy.gp: dt, its rods'
-# speed along the axis minus first_order's at 0.625 us (both engines' sets pooled), the s.e. of
-# that difference, CPU s per simulated s
+# (iv m), (iv n): the work-precision points of time_of_impact for panel (iv) of accuracy.gp: dt,
+# its rods' speed along the axis minus first_order's at 0.625 us (both engines' sets pooled), the
+# s.e. of that difference, CPU s per simulated s (from ivn_cost_*, every step in one session,
+# where it has the step; else the set's own)
 if [[ -s $d/ivm_starts_2500ns_a.jsonl ]]; then
-  cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_starts_2500ns_[ab].jsonl | jq -s -r --slurpfile ref \
-    <(cat "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/ivm_fo_625ns_[ab].jsonl | jq -s -c "$MS"'ms(.rod_along)') "$MS"'
+  cat "$d"/ivm_starts_[ab].jsonl "$d"/ivm_starts_2500ns_[ab].jsonl "$d"/ivn_starts_*ns_[ab].jsonl | jq -s -r --slurpfile ref \
+    <(cat "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/ivm_fo_625ns_[ab].jsonl | jq -s -c "$MS"'ms(.rod_along)') \
+    --slurpfile cost <(cat "$d"/ivn_cost_[ab].jsonl 2>/dev/null | jq -s -c "$MS"'group_by(.dt) | map({key: (.[0].dt|tostring), value: ms(.cpu_per_sim_s).m}) | from_entries') "$MS"'
     $ref[0] as $r | group_by(.dt)[] | ms(.rod_along) as $a
-    | "\(.[0].dt) \($a.m - $r.m) \((($a.se*$a.se + $r.se*$r.se)|sqrt)) \(ms(.cpu_per_sim_s).m)"' \
+    | "\(.[0].dt) \($a.m - $r.m) \((($a.se*$a.se + $r.se*$r.se)|sqrt)) \($cost[0][.[0].dt|tostring] // ms(.cpu_per_sim_s).m)"' \
     > "$d/plot_flock_starts_in_time.dat"
 fi
+
+# criterion_table TITLE REF PAIR SET...: per step of the SET files (grouped by dt), the observables
+# of the criterion against the starts in REF: the difference relative to REF's mean, in units of
+# the s.e. of the difference of independent means, and, paired by seed against the starts in
+# PAIR (one per seed), in units of the s.e. of the mean paired difference. The (iv) sets share
+# their seeds, so their starts share their initial configurations (P, set by the initial headings
+# in the first second, correlates at r = 0.99 between sets, the speeds at 0.2-0.5).
+criterion_table() {
+  local title=$1 ref=$2 pair=$3; shift 3
+  echo
+  echo "### $title"
+  echo
+  echo "| dt (us) | starts | along the axis | tail first | rod <\|v_xy\|> | bead <\|v_xy\|> | P |"
+  echo "|---|---|---|---|---|---|---|"
+  cat "$@" | jq -s -r --slurpfile ref <(jq -s -c 'map(select(.summary|not))' "$ref") \
+    --slurpfile pair <(jq -s -c 'map(select(.summary|not))' "$pair") "$MS"'
+    def cell(g; k): (g | ms(.[k])) as $a | ($ref[0] | ms(.[k])) as $r
+      | (($a.se*$a.se + $r.se*$r.se)|sqrt) as $se
+      | ($pair[0] | map({key: (.seed|tostring), value: .[k]}) | from_entries) as $p
+      | [g[] | select($p[.seed|tostring] != null) | .[k] - $p[.seed|tostring]] as $d
+      | ($d|length) as $n | ($d|add/$n) as $dm
+      | ((($d|map((. - $dm)*(. - $dm))|add)/($n-1)/$n)|sqrt) as $dse
+      | "\(($a.m - $r.m)/$r.m*10000|round/100) % (\(($a.m - $r.m)/$se*10|round/10); paired \($dm/$dse*10|round/10))";
+    map(select(.summary|not)) | group_by(.dt) | sort_by(-.[0].dt)[] as $g
+    | "| \($g[0].dt*1e6) | \($g|length) | \(cell($g; "rod_along")) | \(cell($g; "rod_reversed_fraction")) | \(cell($g; "rod_vxy")) | \(cell($g; "bead_vxy")) | \(cell($g; "polar_order")) |"'
+}
+# (iv n): time_of_impact at 5, 4, 3.125 and 2.5 us against first_order at 0.625 us (both engines'
+# sets pooled; paired with 99d7a5d's seeds 1-160) and at 0.3125 us (seeds 1-80)
+if [[ -s $d/ivn_starts_4000ns_a.jsonl ]]; then
+  ivn_sets=("$d"/ivm_starts_[ab].jsonl "$d"/ivn_starts_4000ns_[ab].jsonl "$d"/ivn_starts_3125ns_[ab].jsonl
+    "$d"/ivm_starts_2500ns_[ab].jsonl)
+  criterion_table "(iv n) time_of_impact against first_order at 0.625 us (240 starts; paired: 160)" \
+    <(cat "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/ivm_fo_625ns_[ab].jsonl) \
+    <(cat "$d"/sweeps200_starts_625ns_[ab].jsonl) "${ivn_sets[@]}"
+  criterion_table "(iv n) time_of_impact against first_order at 0.3125 us (80 starts, paired)" \
+    <(cat "$d"/sweeps200_starts_312ns_[ab].jsonl) <(cat "$d"/sweeps200_starts_312ns_[ab].jsonl) \
+    "${ivn_sets[@]}"
+  independent_starts_tables "(iv n) The rods alone: time_of_impact at 5 and 4 us against first_order at 0.625 us" "" \
+    <(cat "$d"/ivm_rods_starts.jsonl "$d"/ivn_rods_starts.jsonl "$d"/rods_sweeps200_starts_625ns.jsonl) 6.25e-7
+fi
+[[ ! -s $d/ivn_late_long_4000ns.jsonl ]] ||
+  late_tables "(iv n) The rods alone over 16 s from a random start (time_of_impact at 4 us, the default; engine eff3237), 4 s columns" "$d/ivn_late_long_4000ns.jsonl" 4
 
 # cap_table TITLE FILE...: the (iv m) sets of one step grouped by solver.max_sweeps
 cap_table() {
