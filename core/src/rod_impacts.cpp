@@ -65,13 +65,14 @@ struct NextImpact {
 
 NextImpact next_impact(const Model& m, const RodMotion& rod, double t0, double t1) {
   const RodMotion end = fly_rod(m, rod, t1 - t0);
+  const BaseHeight base0{m.base_height(t0)}, base1{m.base_height(t1)};
   NextImpact next;
   bool resting = false;
   for_each_sphere_plate(m, [&](SpherePlate p) {
-    const double g1 = resting ? 0 : plate_gap(m, end, t1, p);
+    const double g1 = resting ? 0 : plate_gap(m, end, base1, p);
     if (g1 >= 0)
       return;
-    const double g0 = plate_gap(m, rod, t0, p);
+    const double g0 = plate_gap(m, rod, base0, p);
     if (g0 < 0) {
       resting = true; // on its plate at the start
       return;
@@ -85,12 +86,12 @@ NextImpact next_impact(const Model& m, const RodMotion& rod, double t0, double t
   return resting ? NextImpact{} : next;
 }
 
-// Sphere p.k of rod r (in state) touching its plate at time t, with surface gap `gap`.
-Contact rod_plate_contact(const Model& m, const State& s, std::size_t r, SpherePlate p, double t,
-                          double gap) {
+// Sphere p.k of rod r (in state) touching its plate, the base at `base`, with surface gap `gap`.
+Contact rod_plate_contact(const Model& m, const State& s, std::size_t r, SpherePlate p,
+                          BaseHeight base, double gap) {
   const std::size_t per_rod = m.rod.radius.size();
   const Vec3 centre = sphere_centre(m, s, int(r), p.k);
-  const double plate_z = m.base_height(t) + (p.side > 0 ? 0 : m.gap);
+  const double plate_z = base.z + (p.side > 0 ? 0 : m.gap);
   return plate_contact(p.side > 0, std::int32_t(r * per_rod + std::size_t(p.k)), std::int32_t(r),
                        centre.x(), centre.y(), plate_z, gap, m.rod_plate);
 }
@@ -114,10 +115,11 @@ void add(SolveReport& sum, State& s, const SolveReport& part) {
 void add_plate_contacts(const Model& m, const State& s, std::size_t r, double t,
                         std::vector<Contact>& out) {
   const RodMotion rod = rod_motion(s, r);
+  const BaseHeight base{m.base_height(t)};
   for_each_sphere_plate(m, [&](SpherePlate p) {
-    const double gap = plate_gap(m, rod, t, p);
+    const double gap = plate_gap(m, rod, base, p);
     if (gap < 0)
-      out.push_back(rod_plate_contact(m, s, r, p, t, gap));
+      out.push_back(rod_plate_contact(m, s, r, p, base, gap));
   });
 }
 
@@ -140,10 +142,12 @@ void solve_at(const Model& m, State& s, double t, InTime& in) {
 // together as one simultaneous impact.
 void solve_impact(const Model& m, State& s, std::size_t r, double t, InTime& in) {
   const RodMotion rod = rod_motion(s, r);
+  const BaseHeight base{m.base_height(t)};
+  const PlateVelocity plate{m.base_velocity(t)};
   in.scratch.one.clear();
   for_each_sphere_plate(m, [&](SpherePlate p) {
-    if (plate_gap(m, rod, t, p) <= kSimultaneousGap && plate_gap_rate(m, rod, t, p) < 0)
-      in.scratch.one.push_back(rod_plate_contact(m, s, r, p, t, 0.0));
+    if (plate_gap(m, rod, base, p) <= kSimultaneousGap && plate_gap_rate(m, rod, plate, p) < 0)
+      in.scratch.one.push_back(rod_plate_contact(m, s, r, p, base, 0.0));
   });
   solve_at(m, s, t, in);
   ++s.work.rod_impacts_in_time;
@@ -233,6 +237,7 @@ void solve_rod_impacts_in_time(const Model& m, State& s, std::vector<Contact>& c
     if (value > mark[std::size_t(body)])
       mark[std::size_t(body)] = value;
   };
+  const PlateVelocity plate{m.base_velocity(s.time)};
   for (const Contact& c : contacts) {
     if (c.kind != ContactKind::base && c.kind != ContactKind::lid) {
       set(c.body_a, Mark::other);
@@ -241,7 +246,7 @@ void solve_rod_impacts_in_time(const Model& m, State& s, std::vector<Contact>& c
       const int k = c.sphere_a - c.body_a * int(m.rod.radius.size());
       const SpherePlate p{k, c.kind == ContactKind::base ? 1.0 : -1.0};
       const RodMotion rod = rod_motion(s, std::size_t(c.body_a));
-      const double approach = -plate_gap_rate(m, rod, s.time, p);
+      const double approach = -plate_gap_rate(m, rod, plate, p);
       set(c.body_a, approach + approach_change_bound(m, rod) > m.restitution_threshold
                         ? Mark::impact
                         : Mark::resting);

@@ -27,17 +27,35 @@ inline PlateGaps sphere_gaps(const Model& m, const RodMotion& rod, double base_z
                     m.rod.radius[std::size_t(k)]);
 }
 
-// Surface gap (mm) of the sphere to its plate at time t, negative when overlapping.
-inline double plate_gap(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
-  const PlateGaps g = sphere_gaps(m, rod, m.base_height(t), p.k);
+// The plates at one time, evaluated once for all of a rod's sphere-plate pairs then: the base's
+// height (mm; the lid is m.gap above it) and the plates' vertical velocity (mm/s).
+struct BaseHeight {
+  double z;
+};
+struct PlateVelocity {
+  double v;
+};
+
+// Surface gap (mm) of the sphere to its plate, negative when overlapping: with the base at
+// `base`, or at time t.
+inline double plate_gap(const Model& m, const RodMotion& rod, BaseHeight base, SpherePlate p) {
+  const PlateGaps g = sphere_gaps(m, rod, base.z, p.k);
   return p.side > 0 ? g.below : g.above;
 }
+inline double plate_gap(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
+  return plate_gap(m, rod, BaseHeight{m.base_height(t)}, p);
+}
 
-// The gap's rate (mm/s): the contact point's normal velocity relative to the plate.
-inline double plate_gap_rate(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
+// The gap's rate (mm/s): the contact point's normal velocity relative to the plate, moving at
+// `plate`, or at time t.
+inline double plate_gap_rate(const Model& m, const RodMotion& rod, PlateVelocity plate,
+                             SpherePlate p) {
   const Vec3 lever = m.rod.offset[std::size_t(p.k)] * rod.axis;
   const double u = rod.velocity.z() + rod.angular_velocity.cross(lever).z();
-  return p.side * (u - m.base_velocity(t));
+  return p.side * (u - plate.v);
+}
+inline double plate_gap_rate(const Model& m, const RodMotion& rod, double t, SpherePlate p) {
+  return plate_gap_rate(m, rod, PlateVelocity{m.base_velocity(t)}, p);
 }
 
 inline RodMotion rod_motion(const State& s, std::size_t r) {

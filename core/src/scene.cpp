@@ -555,7 +555,10 @@ constexpr double kInTimeRodStep = 4e-6;             // s
 constexpr double kRodStep = 2.5e-6;                 // s: soft, first_order, end_of_step
 constexpr double kBeadStep = 5e-6;                  // s
 constexpr double kFirstOrderRodValidated = 6.25e-7; // s
-constexpr double kThresholdStep = 5e-6;             // s
+// s: the sub-step (time.dt / solver.rod_plate_substeps) at and below which one rod alone, its
+// impacts in time, has the long-time state of every finer step ((iv g))
+constexpr double kLoneRodSubstepResolved = 6.25e-7;
+constexpr double kThresholdStep = 5e-6; // s
 
 void set_stepping(Model& m, const json& scene, const std::string& source) {
   const bool soft = scene.at("solver").at("rod_plate_contact") == "soft";
@@ -712,7 +715,8 @@ std::string time_step_caveat(const Model& m) {
   // One rod alone with its impacts in time and its sustained contact at <= 0.625 us: its long-time
   // state is what every finer step gives ((iv g))
   const bool lone_rod_resolved =
-      m.rod_count == 1 && in_time && m.dt / m.rod_plate_substeps <= 6.25e-7 * (1 + 1e-9);
+      m.rod_count == 1 && in_time &&
+      m.dt / m.rod_plate_substeps <= kLoneRodSubstepResolved * (1 + 1e-9);
   // With the soft rod-plate contact the rods do not turn tail first ((iv j)).
   if (rods && duration > validated_duration * (1 + 1e-9) && !lone_rod_resolved && !soft) {
     out << (out.tellp() > 0 ? "; " : "") << "a run of " << duration
