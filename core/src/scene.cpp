@@ -708,7 +708,7 @@ std::string time_step_caveat(const Model& m) {
             : soft ? "rods with the soft rod-plate contact (docs/ACCURACY.md (iv l))"
             : in_time
                 ? "rods (docs/ACCURACY.md (iv n)): at 5 us the rods' <|v_xy|> is 0.2 % low "
-                  "and their speed along their axis ~2 % high ((iv m))"
+                  "and their speed along their axis 2-4 % high ((iv m))"
                 : "rods with late_impacts other than time_of_impact (docs/ACCURACY.md (iv l)): "
                   "with first_order the rods' speed along their axis is ~5 % high at 2.5 us and "
                   "~9 % at 5 us");

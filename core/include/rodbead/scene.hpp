@@ -27,10 +27,11 @@ Model build_model(const nlohmann::json& scene, const std::string& source);
 Model load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Empty when the model's time step is within what docs/ACCURACY.md validates for what the scene
-// contains (rods: 2.5 us and below; beads alone: 20 us and below) and, with rods, the run lasts
-// at most the time after its start that the rods' step is validated for (1 s, a lone rod 2 s);
-// otherwise a one-line caveat naming the measured error, for `rodbead simulate` to print. Not an
-// error: larger steps stay physical (no energy gain, bounded overlaps) and the accuracy study
+// contains (rods: 4 us and below with late_impacts = time_of_impact, 2.5 us with the soft
+// rod-plate contact, 0.625 us otherwise; beads alone: 20 us and below) and, with rods, the run
+// lasts at most the time after its start that the rods' step is validated for (1 s, a lone rod 2
+// s); otherwise a one-line caveat naming the measured error, for `rodbead simulate` to print. Not
+// an error: larger steps stay physical (no energy gain, bounded overlaps) and the accuracy study
 // itself runs them.
 std::string time_step_caveat(const Model& m);
 

@@ -478,9 +478,10 @@ criterion_table() {
       | (($a.se*$a.se + $r.se*$r.se)|sqrt) as $se
       | ($pair[0] | map({key: (.seed|tostring), value: .[k]}) | from_entries) as $p
       | [g[] | select($p[.seed|tostring] != null) | .[k] - $p[.seed|tostring]] as $d
-      | ($d|length) as $n | ($d|add/$n) as $dm
-      | ((($d|map((. - $dm)*(. - $dm))|add)/($n-1)/$n)|sqrt) as $dse
-      | "\(($a.m - $r.m)/$r.m*10000|round/100) % (\(($a.m - $r.m)/$se*10|round/10); paired \($dm/$dse*10|round/10))";
+      | ($d|length) as $n
+      | (if $n > 1 then ($d|add/$n) as $dm
+          | "\($dm/((($d|map((. - $dm)*(. - $dm))|add)/($n-1)/$n)|sqrt)*10|round/10)" else "-" end) as $paired
+      | "\(($a.m - $r.m)/$r.m*10000|round/100) % (\(($a.m - $r.m)/$se*10|round/10); paired \($paired))";
     map(select(.summary|not)) | group_by(.dt) | sort_by(-.[0].dt)[] as $g
     | "| \($g[0].dt*1e6) | \($g|length) | \(cell($g; "rod_along")) | \(cell($g; "rod_reversed_fraction")) | \(cell($g; "rod_vxy")) | \(cell($g; "bead_vxy")) | \(cell($g; "polar_order")) |"'
 }
