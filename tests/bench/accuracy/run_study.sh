@@ -34,7 +34,7 @@
 # which are run by name).
 # Sections name the settings they study; where they leave one to the default, it is the default of
 # the engine in their meta file (until 2026-12-24 13:30 UTC: first_order at 2.5 us for rod scenes;
-# then time_of_impact at 2.5 us; since 15:20 UTC time_of_impact at 4 us).
+# then time_of_impact at 2.5 us; since 15:10 UTC time_of_impact at 4 us).
 # About 20 min of CPU in all on the 2-core development machine (2026-12-13); the longest single
 # run took 1.5 min of CPU (3 min wall on the shared machine).
 set -euo pipefail
