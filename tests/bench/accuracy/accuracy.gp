@@ -67,7 +67,7 @@ if (has_data(fo_flock)) {
 # time_of_impact (the default since 2026-12-24, (iv m)) against first_order at 0.625 us
 in_time = dir.'/plot_flock_starts_in_time.dat'
 if (has_data(in_time)) {
-  starts = starts.", in_time u 4:2:3 w yerrorbars pt 13 ps 1.5 lc rgb 'orange-red' t 'time\\_of\\_impact (default since 12-24), 160 starts, vs first\\_order at 0.625 us', in_time u 4:2:(sprintf('%g', $1*1e6)) w labels offset 1.5,0 tc rgb 'orange-red' notitle"
+  starts = starts.", in_time u 4:2:3 w yerrorbars pt 13 ps 1.5 lc rgb 'orange-red' t 'time\\_of\\_impact, 160 starts (5, 4, 3.125, 2.5 us, left to right)'"
 }
 plot dir.'/plot_flock_dt.dat' u 6:($2 - vf):(sqrt($3**2 + ef**2)) w yerrorbars pt 7 t "seed 1: 0.5 s after 0.3 s, +-1 s.e. (blocks)", \
      ''                       u 6:($2 - vf):(sprintf("%g", $1*1e6)) w labels offset 0,1.2 notitle, \
