@@ -26,7 +26,7 @@
 # late_long_sweeps200_{a,b} toi_sweeps200_starts_{a,b} toi_rods_sweeps200_starts
 # ivm_starts_{a,b} ivm_rods_starts ivm_fo_625ns_{a,b} ivm_rod ivm_symmetric_rod ivm_late_long
 # ivm_starts_2500ns_{a,b} ivm_sweeps{20,50,1000} ivm_sweeps{50,1000}_2500ns ivm_late_long_2500ns
-# ivn_starts_{3125,4000}ns_{a,b} ivn_cost_{a,b} ivn_rods_starts ivn_rod ivn_late_long_4000ns ivn_symmetric_rod
+# ivn_starts_{3125,4000}ns_{a,b} ivn_starts_4000ns_{c,d} ivn_cost_{a,b} ivn_rods_starts ivn_rod ivn_late_long_4000ns ivn_symmetric_rod
 # flock_solver tau tau_dt
 # (default:
 # all but flock_dt_starts*, rods_starts*, solver_starts, rods_probes, rods_long, late*, kick*, window*,
@@ -559,6 +559,10 @@ for section in "${sections[@]}"; do
     ivn_starts_3125ns_b) starts "$section" 3.125e-6 81 160 "${in_time_200[@]}" ;;
     ivn_starts_4000ns_a) starts "$section" 4e-6 1 80 "${in_time_200[@]}" ;;
     ivn_starts_4000ns_b) starts "$section" 4e-6 81 160 "${in_time_200[@]}" ;;
+    # (iv n): 4 us again from seeds no reference set has (161-320): starts independent of the
+    # references' (~5 CPU min per 80)
+    ivn_starts_4000ns_c) starts "$section" 4e-6 161 240 "${in_time_200[@]}" ;;
+    ivn_starts_4000ns_d) starts "$section" 4e-6 241 320 "${in_time_200[@]}" ;;
     ivn_cost_a | ivn_cost_b)  # (iv n): the CPU time of time_of_impact at 5, 4, 3.125 and 2.5 us in
       # one session, the steps interleaved per seed (seeds 1-8 and 9-16; ~3 CPU min each)
       first=1; [[ $section == ivn_cost_b ]] && first=9

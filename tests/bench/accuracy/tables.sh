@@ -496,6 +496,14 @@ if [[ -s $d/ivn_starts_4000ns_a.jsonl ]]; then
   criterion_table "(iv n) time_of_impact against first_order at 0.3125 us (80 starts, paired)" \
     <(cat "$d"/sweeps200_starts_312ns_[ab].jsonl) <(cat "$d"/sweeps200_starts_312ns_[ab].jsonl) \
     "${ivn_sets[@]}"
+  [[ ! -s $d/ivn_starts_4000ns_c.jsonl ]] ||
+    criterion_table "(iv n) time_of_impact at 4 us from seeds 161-320 (no reference set has them) against first_order at 0.625 us (240 starts)" \
+      <(cat "$d"/sweeps200_starts_625ns_[ab].jsonl "$d"/ivm_fo_625ns_[ab].jsonl) \
+      <(cat "$d"/sweeps200_starts_625ns_[ab].jsonl) "$d"/ivn_starts_4000ns_[cd].jsonl
+  [[ ! -s $d/ivn_starts_4000ns_c.jsonl ]] ||
+    criterion_table "(iv n) the same against first_order at 0.3125 us (80)" \
+      <(cat "$d"/sweeps200_starts_312ns_[ab].jsonl) <(cat "$d"/sweeps200_starts_312ns_[ab].jsonl) \
+      "$d"/ivn_starts_4000ns_[cd].jsonl
   independent_starts_tables "(iv n) The rods alone: time_of_impact at 5 and 4 us against first_order at 0.625 us" "" \
     <(cat "$d"/ivm_rods_starts.jsonl "$d"/ivn_rods_starts.jsonl "$d"/rods_sweeps200_starts_625ns.jsonl) 6.25e-7
 fi
