@@ -111,11 +111,10 @@ void add(SolveReport& sum, State& s, const SolveReport& part) {
   s.work.coulomb_fallbacks += part.coulomb_fallbacks;
 }
 
-// The contacts of rod r's pose in state at time t, in sphere order.
-void add_plate_contacts(const Model& m, const State& s, std::size_t r, double t,
+// The contacts of rod r's pose in state, the base at `base`, in sphere order.
+void add_plate_contacts(const Model& m, const State& s, std::size_t r, BaseHeight base,
                         std::vector<Contact>& out) {
   const RodMotion rod = rod_motion(s, r);
-  const BaseHeight base{m.base_height(t)};
   for_each_sphere_plate(m, [&](SpherePlate p) {
     const double gap = plate_gap(m, rod, base, p);
     if (gap < 0)
@@ -159,14 +158,14 @@ void solve_impact(const Model& m, State& s, std::size_t r, double t, InTime& in)
 bool rest_on_plates(const Model& m, State& s, std::size_t r, double t, InTime& in) {
   std::vector<Contact>& contacts = in.scratch.one;
   contacts.clear();
-  add_plate_contacts(m, s, r, t, contacts);
+  const BaseHeight base{m.base_height(t)};
+  add_plate_contacts(m, s, r, base, contacts);
   if (contacts.empty())
     return false;
   solve_at(m, s, t, in);
-  const double base_z = m.base_height(t);
   in.report.overlap = std::max(in.report.overlap,
-                               project_overlaps(m, s, contacts, in.scratch.one_order, base_z,
-                                                base_z + m.gap, m.position_sweeps, in.projection));
+                               project_overlaps(m, s, contacts, in.scratch.one_order, base.z,
+                                                base.z + m.gap, m.position_sweeps, in.projection));
   return true;
 }
 
@@ -266,9 +265,10 @@ void solve_rod_impacts_in_time(const Model& m, State& s, std::vector<Contact>& c
     for (const Contact& c : contacts)
       if (!is_rod(m, c.body_a) || mark[std::size_t(c.body_a)] != Mark::redone)
         scratch.kept.push_back(c);
+    const BaseHeight base{m.base_height(s.time)};
     for (const int r : marked)
       if (mark[std::size_t(r)] == Mark::redone)
-        add_plate_contacts(m, s, std::size_t(r), s.time, scratch.kept);
+        add_plate_contacts(m, s, std::size_t(r), base, scratch.kept);
     contacts.swap(scratch.kept);
     order_contacts(m, contacts, order, contact_scratch);
   }

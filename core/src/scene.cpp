@@ -725,9 +725,8 @@ std::string time_step_caveat(const Model& m) {
            "rods running tail first settles at a level that depends on the step at which "
            "sustained rod-plate contact is solved (rods alone with first_order: 34 % at 5 us, 54 % "
            "at 2.5 us, 89 % at 0.3125 us; with time_of_impact 55 % at 2.5 us, 50 % at 4 us, 40 % "
-           "at "
-           "5 us) and no "
-           "step is validated (docs/ACCURACY.md (iv f), (iv g), (iv m), (iv n)); with --set "
+           "at 5 us) and no step is validated (docs/ACCURACY.md (iv f), (iv g), (iv m), (iv n)); "
+           "with --set "
            "solver.rod_plate_contact=soft they do not turn tail first (docs/ACCURACY.md (iv j))";
     if (m.rod_count > 1)
       out << "; in the flock the rods' heads stay aligned while the order of their motion falls "
